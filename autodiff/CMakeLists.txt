@@ -10,7 +10,8 @@ mdpo_add_library(autodiff autodiff
   gradcheck.cpp
   threads.cpp
 )
-# OpenMP lets Eigen split a large product across threads (ad::set_threads); off by default.
+# OpenMP runs the threads of ad::set_threads: large products split by columns, linear_pair
+# layers one per thread. One thread by default.
 target_link_libraries(mdpo_autodiff PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # Eigen takes its matrix-product packing buffers from the stack up to this size (bytes), from
 # the heap above it. 1 MiB covers every product at mdpo's sizes; see tensor.hpp.

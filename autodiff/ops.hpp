@@ -25,6 +25,12 @@ template <class T>
 Var<T> linear(Var<T> x, Var<T> w, Var<T> b);  // x W + b, with b a 1 x C row
 template <class T>
 Var<T> linear_relu(Var<T> x, Var<T> w, Var<T> b);  // max(0, x W + b)
+// Two layers of equal shape side by side: [f(x0 W0 + b0)  f(x1 W1 + b1)], f = ReLU or identity,
+// where x0 = x1 = x if x has W.rows columns (a shared input) and x = [x0 x1] if it has 2 W.rows.
+// Two critics as one graph: on 2+ threads each layer runs whole on its own thread, forward and
+// backward, so each core keeps its own critic's data. The same results on any thread count.
+template <class T>
+Var<T> linear_pair(Var<T> x, Var<T> w0, Var<T> b0, Var<T> w1, Var<T> b1, bool relu);
 
 // ops_binary.cpp (broadcasting)
 template <class T>

@@ -1,6 +1,9 @@
-// Matrix products: matmul, and the fused layers linear (x W + b) and linear_relu.
+// Matrix products: matmul, the fused layers linear (x W + b) and linear_relu, and linear_pair
+// (two layers of equal shape side by side, one per thread).
 #include "autodiff/op_util.hpp"
 #include "autodiff/threads.hpp"
+
+#include <omp.h>
 
 namespace mdpo::ad {
 
@@ -72,10 +75,104 @@ Var<T> linear_relu(Var<T> x, Var<T> w, Var<T> b) {
   return y;
 }
 
-#define MDPO_INSTANTIATE(T)                       \
-  template Var<T> matmul(Var<T>, Var<T>);         \
-  template Var<T> linear(Var<T>, Var<T>, Var<T>); \
-  template Var<T> linear_relu(Var<T>, Var<T>, Var<T>);
+namespace {
+
+// linear_pair's layout: group g reads x whole (shared) or x's g-th k columns, and writes the
+// output's columns [g n, (g + 1) n). Its node: in = {x, w0, b0, w1, b1}, c = {relu, shared}.
+struct PairLayout {
+  bool shared;
+  Index k, n;  // each layer's in and out
+  Index x0(int g) const { return shared ? 0 : g * k; }
+};
+
+template <class T>
+PairLayout pair_layout(Tape<T>& t, const Node<T>& n) {
+  return {n.c[1] != T(0), t.node(n.in[1]).value.rows(), n.value.cols() / 2};
+}
+
+// Runs f(0) and f(1): on two threads if there are, each layer's data then staying in one
+// core's cache. (An OpenMP region with if(false) would still allocate its team: none here.)
+template <class F>
+void for_pair(const F& f) {
+  if (threads() > 1 && !omp_in_parallel()) {
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+    for (int grp = 0; grp < 2; ++grp) f(grp);
+  } else {
+    f(0);
+    f(1);
+  }
+}
+
+template <class T>
+void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
+  const PairLayout l = pair_layout(t, n);
+  const bool relu = n.c[0] != T(0);
+  Node<T>& x = t.node(n.in[0]);
+  // Scratch before the threads start: the arena is not thread-safe.
+  MatrixMap<T> g = relu ? t.scratch(n.adj.rows(), n.adj.cols()) : n.adj;
+  std::array<MatrixMap<T>, 2> dx{MatrixMap<T>(nullptr, 0, 0), MatrixMap<T>(nullptr, 0, 0)};
+  if (x.needs_grad && l.shared) {
+    for (MatrixMap<T>& d : dx) new (&d) MatrixMap<T>(t.scratch(x.adj.rows(), l.k));
+  }
+  for_pair([&](int grp) {
+    Node<T>& w = t.node(n.in[1 + 2 * grp]);
+    Node<T>& b = t.node(n.in[2 + 2 * grp]);
+    auto gg = g.middleCols(grp * l.n, l.n);
+    if (relu) {
+      gg.array() = (n.value.middleCols(grp * l.n, l.n).array() > T(0))
+                       .select(n.adj.middleCols(grp * l.n, l.n).array(), T(0));
+    }
+    auto xg = x.value.middleCols(l.x0(grp), l.k);
+    if (w.needs_grad) w.adj.noalias() += xg.transpose() * gg;
+    if (b.needs_grad) b.adj += gg.colwise().sum();
+    if (!x.needs_grad) return;
+    if (l.shared) {
+      dx[grp].noalias() = gg * w.value.transpose();
+    } else {
+      x.adj.middleCols(l.x0(grp), l.k).noalias() += gg * w.value.transpose();
+    }
+  });
+  if (x.needs_grad && l.shared) x.adj += dx[0] + dx[1];  // in this order on any thread count
+}
+
+}  // namespace
+
+template <class T>
+Var<T> linear_pair(Var<T> x, Var<T> w0, Var<T> b0, Var<T> w1, Var<T> b1, bool relu) {
+  const char* op = "linear_pair";
+  for (Var<T> v : {w0, b0, w1, b1}) detail::require_same_tape(op, x, v);
+  if (w0.rows() != w1.rows() || w0.cols() != w1.cols() || b0.rows() != 1 || b1.rows() != 1 ||
+      b0.cols() != w0.cols() || b1.cols() != w1.cols()) {
+    detail::shape_error(op, "W0, b0, W1, b1 have shapes " + shape_of(w0.value()) + ", " +
+                                shape_of(b0.value()) + ", " + shape_of(w1.value()) + ", " +
+                                shape_of(b1.value()) + " (need equal W, b 1 x W.cols)");
+  }
+  const Index k = w0.rows(), n = w0.cols();
+  if (x.cols() != k && x.cols() != 2 * k) {
+    detail::shape_error(op, "x has shape " + shape_of(x.value()) + " but W is " +
+                                shape_of(w0.value()) + " (x.cols must be W.rows or 2 W.rows)");
+  }
+  Var<T> y = x.tape().record(op, x.rows(), 2 * n, {x, w0, b0, w1, b1}, linear_pair_backward<T>);
+  Node<T>& node = x.tape().node(y.id());
+  const PairLayout l{x.cols() == k, k, n};
+  node.c = {T(relu ? 1 : 0), T(l.shared ? 1 : 0)};
+  MatrixMap<T>& out = node.value;
+  const MatrixMap<T>& xv = x.value();
+  const std::array<const MatrixMap<T>*, 4> p{&w0.value(), &b0.value(), &w1.value(), &b1.value()};
+  for_pair([&](int grp) {
+    auto yg = out.middleCols(grp * n, n);
+    yg.rowwise() = p[2 * grp + 1]->row(0);
+    yg.noalias() += xv.middleCols(l.x0(grp), k) * *p[2 * grp];
+    if (relu) yg = yg.cwiseMax(T(0));
+  });
+  return y;
+}
+
+#define MDPO_INSTANTIATE(T)                            \
+  template Var<T> matmul(Var<T>, Var<T>);              \
+  template Var<T> linear(Var<T>, Var<T>, Var<T>);      \
+  template Var<T> linear_relu(Var<T>, Var<T>, Var<T>); \
+  template Var<T> linear_pair(Var<T>, Var<T>, Var<T>, Var<T>, Var<T>, bool);
 MDPO_INSTANTIATE(float)
 MDPO_INSTANTIATE(double)
 

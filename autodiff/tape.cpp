@@ -10,7 +10,7 @@ Node<T>& Tape<T>::push(const char* op) {
   if (size_ == nodes_.size()) nodes_.emplace_back();
   Node<T>& n = nodes_[size_++];
   n.backward = nullptr;
-  n.in = {-1, -1, -1};
+  n.in = {-1, -1, -1, -1, -1};
   n.c = {};
   n.op = op;
   n.needs_grad = false;
@@ -68,12 +68,12 @@ template <class T>
 Var<T> Tape<T>::record(const char* op, Index rows, Index cols, std::initializer_list<Var<T>> inputs,
                        BackwardFn<T> backward) {
   bool needs_grad = false;
-  std::array<int, 3> in{-1, -1, -1};
+  std::array<int, 5> in{-1, -1, -1, -1, -1};
   std::size_t k = 0;
   for (const Var<T>& v : inputs) {
     if (&v.tape() != this)
       throw std::invalid_argument(std::string(op) + ": input from another tape");
-    if (k == in.size()) throw std::invalid_argument(std::string(op) + ": more than 3 inputs");
+    if (k == in.size()) throw std::invalid_argument(std::string(op) + ": more than 5 inputs");
     in[k++] = v.id();
     needs_grad = needs_grad || v.needs_grad();
   }

@@ -1,6 +1,6 @@
 // One full gradient step of SAC and of MDPO-Auto at Walker2d sizes (obs 17, action 6, two
-// hidden layers of 256, batch 256, float), replay sampling and noise included, next to the sum
-// of the raw Eigen GEMMs of one SAC update's shapes: the roofline this engine can reach.
+// hidden layers of 256, batch 256, float), replay sampling and noise included, each next to the
+// sum of the raw Eigen GEMMs of its shapes: the roofline this engine can reach.
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -57,53 +57,73 @@ struct Gemm {
   bool ta, tb;
 };
 
-std::vector<Gemm> sac_update_gemms() {
+// Appends the products of the update's parts: forward passes, backward passes that need the
+// weights' gradients (trained) or only the input's (frozen critics).
+class GemmList {
+ public:
   std::vector<Gemm> g;
-  const Index b = kBatch, h = kHidden, in_q = kObs + kAct;
-  auto forward = [&](Index in, Index out) { g.push_back({b, in, out, false, false}); };
-  auto backward_x = [&](Index in, Index out) { g.push_back({b, out, in, false, true}); };  // g W^T
-  auto backward_w = [&](Index in, Index out) { g.push_back({in, b, out, true, false}); };  // x^T g
-  auto actor_forward = [&] {
-    forward(kObs, h);
-    forward(h, h);
-    forward(h, kAct);
-    forward(h, kAct);
-  };
-  auto critic_forward = [&] {
-    forward(in_q, h);
-    forward(h, h);
-    forward(h, 1);
-  };
-  actor_forward();                               // the sample at s
-  actor_forward();                               // a' at s' (no gradient)
-  for (int q = 0; q < 2; ++q) critic_forward();  // targets at (s', a')
-  for (int q = 0; q < 2; ++q) {                  // Q_j(s, a), trained
-    critic_forward();
-    backward_w(h, 1);
-    backward_x(h, 1);
-    backward_w(h, h);
-    backward_x(h, h);
-    backward_w(in_q, h);
+  // An MLP obs_in -> h -> h -> out (heads: two outputs of `out` each, e.g. mu and log_std).
+  void forward(Index in, Index out, int heads = 1) {
+    product(kBatch, in, kHidden);
+    product(kBatch, kHidden, kHidden);
+    for (int i = 0; i < heads; ++i) product(kBatch, kHidden, out);
+  }
+  // Its backward; input_grad: also the gradient of the network's input (an action).
+  void backward(Index in, Index out, bool weights, bool input_grad, int heads = 1) {
+    for (int i = 0; i < heads; ++i) layer_backward(kHidden, out, weights, true);
+    layer_backward(kHidden, kHidden, weights, true);
+    layer_backward(in, kHidden, weights, input_grad);
+  }
+
+ private:
+  void product(Index m, Index k, Index n, bool ta = false, bool tb = false) {
+    g.push_back({m, k, n, ta, tb});
+  }
+  void layer_backward(Index in, Index out, bool weights, bool input_grad) {
+    if (weights) product(in, kBatch, out, true, false);     // dW = x^T g
+    if (input_grad) product(kBatch, out, in, false, true);  // dx = g W^T
+  }
+};
+
+constexpr Index kCriticIn = kObs + kAct;
+
+std::vector<Gemm> sac_update_gemms() {
+  GemmList l;
+  l.forward(kObs, kAct, 2);                             // the sample at s
+  l.forward(kObs, kAct, 2);                             // a' at s' (no gradient)
+  for (int q = 0; q < 2; ++q) l.forward(kCriticIn, 1);  // the targets at (s', a')
+  for (int q = 0; q < 2; ++q) {                         // Q_j(s, a), trained
+    l.forward(kCriticIn, 1);
+    l.backward(kCriticIn, 1, true, false);
   }
   for (int q = 0; q < 2; ++q) {  // Q_j(s, a~), frozen: gradients to the action only
-    critic_forward();
-    backward_x(h, 1);
-    backward_x(h, h);
-    backward_x(in_q, h);
+    l.forward(kCriticIn, 1);
+    l.backward(kCriticIn, 1, false, true);
   }
-  for (int head = 0; head < 2; ++head) {  // the actor's backward
-    backward_w(h, kAct);
-    backward_x(h, kAct);
-  }
-  backward_w(h, h);
-  backward_x(h, h);
-  backward_w(kObs, h);
-  return g;
+  l.backward(kObs, kAct, true, false, 2);  // the actor's
+  return l.g;
 }
 
-void BM_SacGemmRoofline(benchmark::State& state) {
+std::vector<Gemm> mdpo_update_gemms() {
+  GemmList l;
+  l.forward(kObs, kAct, 2);  // the sample at s
+  l.forward(kObs, kAct, 2);  // pi_k at s
+  l.forward(kCriticIn, 1);   // Q1(s, a~) in the policy loss, frozen
+  l.backward(kCriticIn, 1, false, true);
+  l.forward(kObs, 1);                                   // V_target(s')
+  for (int q = 0; q < 2; ++q) l.forward(kCriticIn, 1);  // min(Q1, Q2)(s, a~) in the V target
+  for (int q = 0; q < 2; ++q) {                         // Q_j(s, a), trained
+    l.forward(kCriticIn, 1);
+    l.backward(kCriticIn, 1, true, false);
+  }
+  l.forward(kObs, 1);  // V(s), trained
+  l.backward(kObs, 1, true, false);
+  l.backward(kObs, kAct, true, false, 2);  // the actor's
+  return l.g;
+}
+
+void run_gemms(benchmark::State& state, const std::vector<Gemm>& gemms) {
   mdpo::ad::set_threads(static_cast<int>(state.range(0)));
-  const std::vector<Gemm> gemms = sac_update_gemms();
   std::vector<Mat> a, b, c;
   double flops = 0;
   for (const Gemm& x : gemms) {
@@ -132,9 +152,13 @@ void BM_SacGemmRoofline(benchmark::State& state) {
       flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
 }
 
+void BM_SacGemmRoofline(benchmark::State& state) { run_gemms(state, sac_update_gemms()); }
+void BM_MdpoAutoGemmRoofline(benchmark::State& state) { run_gemms(state, mdpo_update_gemms()); }
+
 // The argument is the thread count.
 BENCHMARK(BM_SacGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MdpoAutoGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdpoAutoUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -49,6 +49,26 @@ ParameterSet<T> MLP<T>::parameters() {
   return set;
 }
 
+template <class T>
+Var<T> forward_pair(Tape<T>& t, MLP<T>& a, MLP<T>& b, Var<T> x, Grad grad) {
+  std::vector<Linear<T>>& la = a.layers();
+  std::vector<Linear<T>>& lb = b.layers();
+  bool same = la.size() == lb.size() && a.relu_last() == b.relu_last();
+  for (std::size_t i = 0; same && i < la.size(); ++i) {
+    same = la[i].in() == lb[i].in() && la[i].out() == lb[i].out();
+  }
+  if (!same) throw std::invalid_argument("forward_pair: the two MLPs differ in sizes");
+  auto leaf = [&](Param<T>& p) { return grad == Grad::kTrain ? t.param(p) : t.frozen(p); };
+  for (std::size_t i = 0; i < la.size(); ++i) {
+    const bool relu = i + 1 < la.size() || a.relu_last();
+    x = ad::linear_pair(x, leaf(la[i].weight), leaf(la[i].bias), leaf(lb[i].weight),
+                        leaf(lb[i].bias), relu);
+  }
+  return x;
+}
+
+template Var<float> forward_pair(Tape<float>&, MLP<float>&, MLP<float>&, Var<float>, Grad);
+template Var<double> forward_pair(Tape<double>&, MLP<double>&, MLP<double>&, Var<double>, Grad);
 template class Linear<float>;
 template class Linear<double>;
 template class MLP<float>;

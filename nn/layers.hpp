@@ -45,11 +45,18 @@ class MLP {
   ParameterSet<T> parameters();
   Index in() const { return layers_.front().in(); }
   Index out() const { return layers_.back().out(); }
+  std::vector<Linear<T>>& layers() { return layers_; }
+  bool relu_last() const { return relu_last_; }
 
  private:
   std::vector<Linear<T>> layers_;
   bool relu_last_ = false;
 };
+
+// Two MLPs of the same sizes on one input, as one graph of linear_pair layers: R x 2 out,
+// [a(x) b(x)]. Twin critics run this way, each on its own thread when there are two.
+template <class T>
+Var<T> forward_pair(Tape<T>& t, MLP<T>& a, MLP<T>& b, Var<T> x, Grad grad = Grad::kTrain);
 
 extern template class Linear<float>;
 extern template class Linear<double>;

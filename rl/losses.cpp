@@ -27,11 +27,28 @@ Var<T> half_mse(Var<T> x, Var<T> target) {
   return ad::mean(ad::square(x - stop_gradient(target))) * T(0.5);
 }
 
+// The sum over x's columns j of 0.5 mean_i((x_ij - target_i)^2): both critics' J_Q at once.
+template <class T>
+Var<T> half_mse_sum(Var<T> x, Var<T> target) {
+  return ad::mean(ad::square(x - stop_gradient(target))) * T(0.5 * static_cast<double>(x.cols()));
+}
+
+// min(Q1, Q2) of a B x 2 pair.
+template <class T>
+Var<T> min_pair(Var<T> q) {
+  return ad::minimum(ad::slice_cols(q, 0, 1), ad::slice_cols(q, 1, 1));
+}
+
 }  // namespace
 
 template <class T>
 Var<T> q_value(Tape<T>& t, nn::MLP<T>& q, Var<T> obs, Var<T> act, Grad grad) {
   return q(t, ad::concat_cols(obs, act), grad);
+}
+
+template <class T>
+Var<T> q_values(Tape<T>& t, nn::MLP<T>& q1, nn::MLP<T>& q2, Var<T> obs, Var<T> act, Grad grad) {
+  return nn::forward_pair(t, q1, q2, ad::concat_cols(obs, act), grad);
 }
 
 template <class T>
@@ -43,20 +60,19 @@ Var<T> sac_critic_loss(Tape<T>& t, const Batch<T>& batch, TanhGaussianPolicy<T>&
   // The target (SAC 2018b, J_Q with the soft state value of the target critics) needs no
   // gradient: frozen networks and constant inputs make every node of it gradient-free.
   PolicySample<T> next = policy.sample(t, next_obs, t.input(eps_next), Grad::kFrozen);
-  Var<T> q_next = ad::minimum(q_value(t, c.q1_target, next_obs, next.action, Grad::kFrozen),
-                              q_value(t, c.q2_target, next_obs, next.action, Grad::kFrozen));
+  Var<T> q_next =
+      min_pair(q_values(t, c.q1_target, c.q2_target, next_obs, next.action, Grad::kFrozen));
   Var<T> not_done = T(1) - t.input(batch.terminated);
   // y = r + gamma (1 - d) (min Qtarg(s', a') - alpha log pi(a'|s')): the entropy term inside
   // the mask (SB3 issue #76).
   Var<T> y = t.input(batch.rewards) + gamma * not_done * (q_next - alpha * next.log_prob);
-  return half_mse(q_value(t, c.q1, obs, act), y) + half_mse(q_value(t, c.q2, obs, act), y);
+  return half_mse_sum(q_values(t, c.q1, c.q2, obs, act), y);
 }
 
 template <class T>
 Var<T> sac_actor_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& s, nn::MLP<T>& q1,
                       nn::MLP<T>& q2, T alpha) {
-  Var<T> q = ad::minimum(q_value(t, q1, obs, s.action, Grad::kFrozen),
-                         q_value(t, q2, obs, s.action, Grad::kFrozen));
+  Var<T> q = min_pair(q_values(t, q1, q2, obs, s.action, Grad::kFrozen));
   // J_pi = E[alpha log pi(f(eps; s)|s) - Q(s, f(eps; s))] (SAC 2018b, reparameterized).
   return ad::mean(alpha * s.log_prob - q);
 }
@@ -116,15 +132,14 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   Var<T> a = stop_gradient(s.action);
   nn::MLP<T>& tq1 = c.v_target_q1 ? *c.v_target_q1 : c.q1;
   nn::MLP<T>& tq2 = c.v_target_q2 ? *c.v_target_q2 : c.q2;
-  Var<T> min_q =
-      ad::minimum(q_value(t, tq1, obs, a, Grad::kFrozen), q_value(t, tq2, obs, a, Grad::kFrozen));
+  Var<T> min_q = min_pair(q_values(t, tq1, tq2, obs, a, Grad::kFrozen));
   Var<T> y_v = min_q - lambda_ * stop_gradient(q_log(s.log_prob_dims, tsallis_q));
-  return half_mse(q_value(t, c.q1, obs, act), y_q) + half_mse(q_value(t, c.q2, obs, act), y_q) +
-         half_mse(c.v(t, obs), y_v);
+  return half_mse_sum(q_values(t, c.q1, c.q2, obs, act), y_q) + half_mse(c.v(t, obs), y_v);
 }
 
 #define MDPO_INSTANTIATE(T)                                                                        \
   template Var<T> q_value(Tape<T>&, nn::MLP<T>&, Var<T>, Var<T>, Grad);                            \
+  template Var<T> q_values(Tape<T>&, nn::MLP<T>&, nn::MLP<T>&, Var<T>, Var<T>, Grad);              \
   template Var<T> sac_critic_loss(Tape<T>&, const Batch<T>&, TanhGaussianPolicy<T>&,               \
                                   SacCritics<T>, T, T, const Matrix<T>&);                          \
   template Var<T> sac_actor_loss(Tape<T>&, Var<T>, const PolicySample<T>&, nn::MLP<T>&,            \

@@ -23,6 +23,10 @@ struct Batch {
 // Q(s, a) of a critic over concat(s, a): B x 1.
 template <class T>
 Var<T> q_value(Tape<T>& t, nn::MLP<T>& q, Var<T> obs, Var<T> act, Grad grad = Grad::kTrain);
+// [Q1(s, a) Q2(s, a)]: B x 2, the twin critics as one graph (nn::forward_pair).
+template <class T>
+Var<T> q_values(Tape<T>& t, nn::MLP<T>& q1, nn::MLP<T>& q2, Var<T> obs, Var<T> act,
+                Grad grad = Grad::kTrain);
 
 // ---- SAC ----
 

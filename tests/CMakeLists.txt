@@ -11,6 +11,7 @@ add_executable(autodiff_tests
   autodiff/test_ops_binary.cpp
   autodiff/test_ops_unary.cpp
   autodiff/test_ops_other.cpp
+  autodiff/test_linear_pair.cpp
   autodiff/test_tape.cpp
   autodiff/test_gradcheck.cpp
   autodiff/test_float.cpp
