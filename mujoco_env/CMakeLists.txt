@@ -1,6 +1,7 @@
 # The models are embedded in the library: mujoco_env/models/*.xml becomes a generated source
 # (a change to a model file re-runs CMake).
-set(MDPO_MODELS walker2d.xml hopper.xml inverted_pendulum.xml)
+set(MDPO_MODELS walker2d.xml hopper.xml inverted_pendulum.xml half_cheetah.xml ant.xml humanoid.xml
+  swimmer.xml inverted_double_pendulum.xml reacher.xml)
 set(embedded "#include \"mujoco_env/embedded_models.hpp\"\n\nnamespace mdpo::env {\n\n")
 string(APPEND embedded "const std::vector<EmbeddedModel>& embedded_models() {\n")
 string(APPEND embedded "  static const std::vector<EmbeddedModel> models = {\n")
@@ -20,6 +21,12 @@ mdpo_add_library(env env
   walker2d.cpp
   hopper.cpp
   inverted_pendulum.cpp
+  half_cheetah.cpp
+  ant.cpp
+  humanoid.cpp
+  swimmer.cpp
+  inverted_double_pendulum.cpp
+  reacher.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_models.cpp
 )
 target_link_libraries(mdpo_env PUBLIC mujoco::mujoco)

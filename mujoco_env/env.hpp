@@ -11,10 +11,18 @@
 
 namespace mdpo::env {
 
+// The terms of a reward: reward = forward + healthy - ctrl_cost - contact_cost - distance_cost
+// - velocity_cost, each task using some of them.
 struct RewardTerms {
-  double forward = 0;    // forward progress, (x_after - x_before) / dt times its weight
-  double healthy = 0;    // the alive bonus
-  double ctrl_cost = 0;  // subtracted: weight * sum(action^2)
+  double forward = 0;        // forward progress, (x_after - x_before) / dt times its weight
+  double healthy = 0;        // the alive bonus
+  double ctrl_cost = 0;      // weight * sum(action^2)
+  double contact_cost = 0;   // Ant with contact forces: weight * sum(clip(cfrc_ext)^2)
+  double distance_cost = 0;  // Reacher: |fingertip - target|; InvertedDoublePendulum: tip offset
+  double velocity_cost = 0;  // InvertedDoublePendulum: its joint-velocity penalty
+  double sum() const {
+    return forward + healthy - ctrl_cost - contact_cost - distance_cost - velocity_cost;
+  }
 };
 
 struct StepResult {
@@ -31,6 +39,11 @@ struct EnvState {
   double time = 0;
   int steps = 0;    // steps of the current episode
   std::string rng;  // the reset-noise generator, serialized
+  // What the state's fields cannot give back: the observation and the task's pre-step quantity
+  // read the derived quantities (xpos, cfrc_ext, ...) of the last mj_step's final stage, which
+  // an mj_forward on restore would replace by those of the state itself.
+  std::vector<double> obs;
+  double before = 0;
 };
 
 class Env {
@@ -55,8 +68,9 @@ class Env {
   virtual void restore(const EnvState& state) = 0;
 };
 
-// Creates a task by its Gym id ("Walker2d-v4", ...); an unknown id lists the known ones.
-std::unique_ptr<Env> make_env(const std::string& id);
+// Creates a task by its Gym id ("Walker2d-v4", ...), options after a colon
+// ("Ant-v4:use_contact_forces=true"); an unknown id lists the known ones.
+std::unique_ptr<Env> make_env(const std::string& spec);
 std::vector<std::string> env_ids();
 
 }  // namespace mdpo::env

@@ -48,7 +48,7 @@ class Hopper final : public MujocoEnv {
     r.terms.forward = kForwardWeight * (data()->qpos[0] - x_before) / dt();
     r.terms.healthy = kHealthyReward;
     r.terms.ctrl_cost = ctrl_cost(action, model()->nu, kCtrlCostWeight);
-    r.reward = r.terms.forward + r.terms.healthy - r.terms.ctrl_cost;
+    r.reward = r.terms.sum();
     r.terminated = !healthy();
     return r;
   }
@@ -56,6 +56,9 @@ class Hopper final : public MujocoEnv {
 
 }  // namespace
 
-std::unique_ptr<Env> make_hopper_v4() { return std::make_unique<Hopper>(); }
+std::unique_ptr<Env> make_hopper_v4(const EnvOptions& options) {
+  require_no_options("Hopper-v4", options);
+  return std::make_unique<Hopper>();
+}
 
 }  // namespace mdpo::env

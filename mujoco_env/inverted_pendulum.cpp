@@ -45,6 +45,9 @@ class InvertedPendulum final : public MujocoEnv {
 
 }  // namespace
 
-std::unique_ptr<Env> make_inverted_pendulum_v4() { return std::make_unique<InvertedPendulum>(); }
+std::unique_ptr<Env> make_inverted_pendulum_v4(const EnvOptions& options) {
+  require_no_options("InvertedPendulum-v4", options);
+  return std::make_unique<InvertedPendulum>();
+}
 
 }  // namespace mdpo::env

@@ -143,7 +143,11 @@ void bodies_joints_geoms(std::ostringstream& o, const mjModel* m) {
         .num("mocap", m->body_mocapid[i]);
   }
   for (int i = 0; i < m->njnt; ++i) {
-    const int dof = m->jnt_dofadr[i];
+    const int dof = m->jnt_dofadr[i], qadr = m->jnt_qposadr[i];
+    // A free joint has 7 coordinates and 6 dofs, a ball 4 and 3, hinges and slides 1 and 1.
+    const int type = m->jnt_type[i];
+    const int nq = type == mjJNT_FREE ? 7 : type == mjJNT_BALL ? 4 : 1;
+    const int nv = type == mjJNT_FREE ? 6 : type == mjJNT_BALL ? 3 : 1;
     Record(o, "joint", i)
         .str("name", name(m, mjOBJ_JOINT, i))
         .str("type", enum_name(m->jnt_type[i], {"free", "ball", "slide", "hinge"}))
@@ -159,11 +163,11 @@ void bodies_joints_geoms(std::ostringstream& o, const mjModel* m) {
         .vec("solref_limit", m->jnt_solref + mjNREF * i, mjNREF)
         .vec("solimp_limit", m->jnt_solimp + mjNIMP * i, mjNIMP)
         .num("stiffness", m->jnt_stiffness[i])
-        .num("qpos0", m->qpos0[m->jnt_qposadr[i]])
-        .num("springref", m->qpos_spring[m->jnt_qposadr[i]])
-        .num("damping", m->dof_damping[dof])
-        .num("armature", m->dof_armature[dof])
-        .num("frictionloss", m->dof_frictionloss[dof])
+        .vec("qpos0", m->qpos0 + qadr, nq)
+        .vec("springref", m->qpos_spring + qadr, nq)
+        .vec("damping", m->dof_damping + dof, nv)
+        .vec("armature", m->dof_armature + dof, nv)
+        .vec("frictionloss", m->dof_frictionloss + dof, nv)
         .vec("solref_friction", m->dof_solref + mjNREF * dof, mjNREF)
         .vec("solimp_friction", m->dof_solimp + mjNIMP * dof, mjNIMP);
   }
@@ -189,6 +193,47 @@ void bodies_joints_geoms(std::ostringstream& o, const mjModel* m) {
         .vec("solimp", m->geom_solimp + mjNIMP * i, mjNIMP)
         .vec("fluid", m->geom_fluid + mjNFLUID * i, mjNFLUID)
         .num("dataid", m->geom_dataid[i]);
+  }
+}
+
+void sites_and_tendons(std::ostringstream& o, const mjModel* m) {
+  for (int i = 0; i < m->nsite; ++i) {
+    Record(o, "site", i)
+        .str("name", name(m, mjOBJ_SITE, i))
+        .str("type", enum_name(m->site_type[i], {"plane", "hfield", "sphere", "capsule",
+                                                 "ellipsoid", "cylinder", "box", "mesh"}))
+        .num("body", m->site_bodyid[i])
+        .str("body_name", name(m, mjOBJ_BODY, m->site_bodyid[i]))
+        .vec("pos", m->site_pos + 3 * i, 3)
+        .vec("quat", m->site_quat + 4 * i, 4)
+        .vec("size", m->site_size + 3 * i, 3);
+  }
+  for (int i = 0; i < m->ntendon; ++i) {
+    Record(o, "tendon", i)
+        .str("name", name(m, mjOBJ_TENDON, i))
+        .num("wrapadr", m->tendon_adr[i])
+        .num("wrapnum", m->tendon_num[i])
+        .num("limited", m->tendon_limited[i])
+        .vec("range", m->tendon_range + 2 * i, 2)
+        .num("margin", m->tendon_margin[i])
+        .vec("solref_limit", m->tendon_solref_lim + mjNREF * i, mjNREF)
+        .vec("solimp_limit", m->tendon_solimp_lim + mjNIMP * i, mjNIMP)
+        .num("stiffness", m->tendon_stiffness[i])
+        .num("damping", m->tendon_damping[i])
+        .num("frictionloss", m->tendon_frictionloss[i])
+        .vec("solref_friction", m->tendon_solref_fri + mjNREF * i, mjNREF)
+        .vec("solimp_friction", m->tendon_solimp_fri + mjNIMP * i, mjNIMP)
+        .num("lengthspring", m->tendon_lengthspring[i])
+        .num("length0", m->tendon_length0[i]);
+  }
+  for (int i = 0; i < m->nwrap; ++i) {
+    // Only fixed tendons here: a wrap entry is a joint and its coefficient.
+    Record(o, "wrap", i)
+        .str("type",
+             enum_name(m->wrap_type[i], {"none", "joint", "pulley", "site", "sphere", "cylinder"}))
+        .num("obj", m->wrap_objid[i])
+        .str("obj_name", name(m, mjOBJ_JOINT, m->wrap_objid[i]))
+        .num("prm", m->wrap_prm[i]);
   }
 }
 
@@ -225,6 +270,7 @@ std::string dump_model(const mjModel* m) {
   std::ostringstream o;
   sizes_and_options(o, m);
   bodies_joints_geoms(o, m);
+  sites_and_tendons(o, m);
   actuators(o, m);
   return o.str();
 }

@@ -95,6 +95,17 @@ double MujocoEnv::uniform(double lo, double hi) {
   return lo + (hi - lo) * u;
 }
 
+double MujocoEnv::normal() {
+  // Box-Muller on two uniforms (std::normal_distribution differs between standard libraries).
+  const double u1 = 1.0 - uniform(0.0, 1.0), u2 = uniform(0.0, 1.0);  // u1 in (0, 1]
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+void MujocoEnv::add_uniform_normal_noise(double* qpos, double* qvel, double scale) {
+  for (int i = 0; i < model_->nq; ++i) qpos[i] += uniform(-scale, scale);
+  for (int i = 0; i < model_->nv; ++i) qvel[i] += scale * normal();
+}
+
 void MujocoEnv::add_uniform_noise(double* qpos, double* qvel, double scale) {
   for (int i = 0; i < model_->nq; ++i) qpos[i] += uniform(-scale, scale);
   for (int i = 0; i < model_->nv; ++i) qvel[i] += uniform(-scale, scale);
@@ -121,12 +132,13 @@ StepResult MujocoEnv::step(const double* action) {
     }
   }
   std::copy(action, action + m->nu, data_->ctrl);  // not clipped: MuJoCo clamps internally
-  const double x_before = data_->qpos[0];
+  const double before = restored_before_ ? *restored_before_ : pre_step();
+  restored_before_.reset();
   const int warnings = bad_state_warnings(data_);
   for (int k = 0; k < config_.frame_skip; ++k) mj_step(m, data_);
   mj_rnePostConstraint(m, data_);  // cacc, cfrc_int, cfrc_ext, as Gym v4 after stepping
   observe(obs_);
-  StepResult r = evaluate(action, x_before);
+  StepResult r = evaluate(action, before);
   r.unstable = bad_state_warnings(data_) != warnings;
   r.truncated = ++steps_ >= config_.time_limit;
   return r;
@@ -145,6 +157,8 @@ EnvState MujocoEnv::capture() const {
   std::ostringstream rng;
   rng << rng_;
   s.rng = rng.str();
+  s.obs = obs_;
+  s.before = restored_before_ ? *restored_before_ : pre_step();
   return s;
 }
 
@@ -154,7 +168,7 @@ void MujocoEnv::restore(const EnvState& s) {
       s.qvel.size() != static_cast<std::size_t>(m->nv) ||
       s.act.size() != static_cast<std::size_t>(m->na) ||
       s.ctrl.size() != static_cast<std::size_t>(m->nu) ||
-      s.qacc_warmstart.size() != static_cast<std::size_t>(m->nv)) {
+      s.qacc_warmstart.size() != static_cast<std::size_t>(m->nv) || s.obs.size() != obs_.size()) {
     throw std::invalid_argument(config_.id + ": the saved state does not fit this model");
   }
   std::istringstream rng(s.rng);
@@ -178,7 +192,8 @@ void MujocoEnv::restore(const EnvState& s) {
   std::copy(s.qacc_warmstart.begin(), s.qacc_warmstart.end(), data_->qacc_warmstart);
   rng_ = restored;
   steps_ = s.steps;
-  observe(obs_);
+  obs_ = s.obs;
+  restored_before_ = s.before;
 }
 
 double ctrl_cost(const double* action, int n, double weight) {
@@ -187,10 +202,24 @@ double ctrl_cost(const double* action, int n, double weight) {
   return weight * s;
 }
 
-void positions_and_clipped_velocities(const mjModel* m, const mjData* d, std::vector<double>& obs) {
-  std::size_t k = 0;
-  for (int i = 1; i < m->nq; ++i) obs[k++] = d->qpos[i];
-  for (int i = 0; i < m->nv; ++i) obs[k++] = std::clamp(d->qvel[i], -10.0, 10.0);
+void positions_and_clipped_velocities(const mjModel* m, const mjData* d, std::vector<double>& obs,
+                                      int start) {
+  double* out = std::copy(d->qpos + start, d->qpos + m->nq, obs.data());
+  copy_clipped(d->qvel, m->nv, -10.0, 10.0, out);
+}
+
+double mass_centre_x(const mjModel* m, const mjData* d) {
+  double mass = 0, x = 0;
+  for (int b = 0; b < m->nbody; ++b) {
+    mass += m->body_mass[b];
+    x += m->body_mass[b] * d->xipos[3 * b];
+  }
+  return x / mass;
+}
+
+double* copy_clipped(const double* v, int n, double lo, double hi, double* out) {
+  for (int i = 0; i < n; ++i) *out++ = std::clamp(v[i], lo, hi);
+  return out;
 }
 
 }  // namespace mdpo::env

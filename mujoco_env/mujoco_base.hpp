@@ -55,9 +55,13 @@ class MujocoEnv : public Env {
   const mjModel* model() const { return model_.get(); }
   mjData* data() const { return data_; }
 
-  // Reward and termination of the state as it is now, for the action just applied; x_before is
-  // qpos[0] before the step. step() calls it; tests place states and call it directly.
-  virtual StepResult evaluate(const double* action, double x_before) = 0;
+  // Reward and termination of the state as it is now, for the action just applied; `before` is
+  // pre_step() read before the step. step() calls it; tests place states and call it directly.
+  virtual StepResult evaluate(const double* action, double before) = 0;
+  // The quantity the reward compares across a step, read from the data as it is before the
+  // step: x = qpos[0] unless a task says otherwise (Ant: the torso's xpos, Humanoid: the mass
+  // centre, Reacher: the fingertip's distance to the target).
+  virtual double pre_step() const { return data_->qpos[0]; }
 
  protected:
   // Writes noise into qpos and qvel (which hold qpos0 and zeros), qpos first, then qvel.
@@ -66,9 +70,12 @@ class MujocoEnv : public Env {
   virtual void observe(std::vector<double>& obs) = 0;
 
   double uniform(double lo, double hi);  // the reset-noise stream
+  double normal();                       // a standard normal from it (Box-Muller)
   // qpos += U(-scale, scale) on every coordinate, then qvel += U(-scale, scale): Gym's reset
   // noise for most tasks.
   void add_uniform_noise(double* qpos, double* qvel, double scale);
+  // qpos += U(-scale, scale), then qvel += scale N(0, 1): HalfCheetah, Ant, InvertedDoublePendulum.
+  void add_uniform_normal_noise(double* qpos, double* qvel, double scale);
 
  private:
   TaskConfig config_;
@@ -77,11 +84,17 @@ class MujocoEnv : public Env {
   std::vector<double> obs_, low_, high_;
   std::mt19937_64 rng_;  // fully specified by the standard: the same numbers everywhere
   int steps_ = 0;
+  std::optional<double> restored_before_;  // pre_step() as captured, for the step after restore
 };
 
 // Shared building blocks of the locomotion tasks.
 double ctrl_cost(const double* action, int n, double weight);
-// qpos[1:] then clip(qvel, -10, 10): the observation of Walker2d and Hopper.
-void positions_and_clipped_velocities(const mjModel* m, const mjData* d, std::vector<double>& obs);
+// qpos[start:] then clip(qvel, -10, 10): the observation of Walker2d and Hopper (start 1).
+void positions_and_clipped_velocities(const mjModel* m, const mjData* d, std::vector<double>& obs,
+                                      int start = 1);
+// The mass centre's x: sum(body_mass * xipos) / sum(body_mass), Humanoid's forward measure.
+double mass_centre_x(const mjModel* m, const mjData* d);
+// Copies n values, each clipped to [lo, hi], to out; returns out + n.
+double* copy_clipped(const double* v, int n, double lo, double hi, double* out);
 
 }  // namespace mdpo::env

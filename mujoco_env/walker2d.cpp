@@ -36,7 +36,7 @@ class Walker2d final : public MujocoEnv {
     r.terms.forward = kForwardWeight * (qpos[0] - x_before) / dt();
     r.terms.healthy = kHealthyReward;
     r.terms.ctrl_cost = ctrl_cost(action, model()->nu, kCtrlCostWeight);
-    r.reward = r.terms.forward + r.terms.healthy - r.terms.ctrl_cost;
+    r.reward = r.terms.sum();
     r.terminated = !healthy;
     return r;
   }
@@ -44,6 +44,9 @@ class Walker2d final : public MujocoEnv {
 
 }  // namespace
 
-std::unique_ptr<Env> make_walker2d_v4() { return std::make_unique<Walker2d>(); }
+std::unique_ptr<Env> make_walker2d_v4(const EnvOptions& options) {
+  require_no_options("Walker2d-v4", options);
+  return std::make_unique<Walker2d>();
+}
 
 }  // namespace mdpo::env

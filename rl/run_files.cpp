@@ -139,6 +139,8 @@ void save_env_state(nn::TensorArchive& a, const std::string& p, const env::EnvSt
   put_vec(a, p + ".time", {s.time});
   a.put_int(p + ".steps", s.steps);
   a.put_string(p + ".rng", s.rng);
+  put_vec(a, p + ".obs", s.obs);
+  put_vec(a, p + ".before", {s.before});
 }
 
 env::EnvState load_env_state(const nn::TensorArchive& a, const std::string& p) {
@@ -152,6 +154,9 @@ env::EnvState load_env_state(const nn::TensorArchive& a, const std::string& p) {
   s.time = t.empty() ? 0 : t[0];
   s.steps = static_cast<int>(a.get_int(p + ".steps"));
   s.rng = a.get_string(p + ".rng");
+  s.obs = vec(a, p + ".obs");
+  const std::vector<double> before = vec(a, p + ".before");
+  s.before = before.empty() ? 0 : before[0];
   return s;
 }
 

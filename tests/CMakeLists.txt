@@ -50,6 +50,7 @@ add_executable(env_tests
   main.cpp
   mujoco_env/test_models.cpp
   mujoco_env/test_envs.cpp
+  mujoco_env/test_envs_more.cpp
 )
 target_link_libraries(env_tests PRIVATE mdpo::env doctest::doctest)
 target_compile_definitions(env_tests PRIVATE

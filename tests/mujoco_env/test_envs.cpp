@@ -34,16 +34,22 @@ TEST_CASE("tasks: sizes, bounds, dt and time limits as in Gym v4") {
     const char* id;
     int obs, act;
     double bound, dt;
+    int time_limit = 1000;
   };
   for (Want w : {Want{"Walker2d-v4", 17, 6, 1, 0.008}, Want{"Hopper-v4", 11, 3, 1, 0.008},
-                 Want{"InvertedPendulum-v4", 4, 1, 3, 0.04}}) {
+                 Want{"HalfCheetah-v4", 17, 6, 1, 0.05}, Want{"Ant-v4", 27, 8, 1, 0.05},
+                 Want{"Ant-v4:use_contact_forces=true", 111, 8, 1, 0.05},
+                 Want{"Humanoid-v4", 376, 17, 0.4, 0.015}, Want{"Swimmer-v4", 8, 2, 1, 0.04},
+                 Want{"InvertedPendulum-v4", 4, 1, 3, 0.04},
+                 Want{"InvertedDoublePendulum-v4", 11, 1, 1, 0.05},
+                 Want{"Reacher-v4", 11, 2, 1, 0.02, 50}}) {
     INFO(w.id);
     auto e = make_env(w.id);
-    CHECK(e->id() == w.id);
+    CHECK(std::string(w.id).rfind(e->id(), 0) == 0);
     CHECK(e->obs_dim() == w.obs);
     CHECK(e->act_dim() == w.act);
     CHECK(e->dt() == doctest::Approx(w.dt).epsilon(1e-12));
-    CHECK(e->time_limit() == 1000);
+    CHECK(e->time_limit() == w.time_limit);
     for (int i = 0; i < e->act_dim(); ++i) {
       CHECK(e->action_low()[i] == -w.bound);
       CHECK(e->action_high()[i] == w.bound);
@@ -52,7 +58,16 @@ TEST_CASE("tasks: sizes, bounds, dt and time limits as in Gym v4") {
   }
   CHECK_THROWS_WITH_AS(make_env("Walker2d-v3"),
                        "unknown environment 'Walker2d-v3' (known: Walker2d-v4, Hopper-v4, "
-                       "InvertedPendulum-v4)",
+                       "HalfCheetah-v4, Ant-v4, Humanoid-v4, Swimmer-v4, InvertedPendulum-v4, "
+                       "InvertedDoublePendulum-v4, Reacher-v4)",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(make_env("Hopper-v4:x=1"), "Hopper-v4: unknown option 'x'",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(make_env("Ant-v4:use_contact_forces=yes"),
+                       "Ant-v4: option use_contact_forces must be true or false, got 'yes'",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(make_env("Ant-v4:use_contact_forces"),
+                       "Ant-v4: option 'use_contact_forces' is not key=value",
                        std::invalid_argument);
 }
 
@@ -212,8 +227,10 @@ TEST_CASE("reset noise: within its bounds, reproducible per seed, continuing wit
 
 TEST_CASE("capture -> restore -> step reproduces the same trajectory bit for bit") {
   std::mt19937_64 rng(9);
-  for (const char* id : {"Walker2d-v4", "Hopper-v4", "InvertedPendulum-v4"}) {
-    INFO(std::string(id));
+  std::vector<std::string> ids = env_ids();
+  ids.push_back("Ant-v4:use_contact_forces=true");
+  for (const std::string& id : ids) {
+    INFO(id);
     auto e = make(id);
     e->reset(6);
     for (int t = 0; t < 10; ++t) e->step(random_action(*e, rng).data());
@@ -230,6 +247,7 @@ TEST_CASE("capture -> restore -> step reproduces the same trajectory bit for bit
     }
     const std::vector<double> next_reset = e->reset();
     e->restore(s);
+    CHECK(e->obs() == s.obs);
     for (std::size_t t = 0; t < actions.size(); ++t) {
       StepResult r = e->step(actions[t].data());
       CHECK(e->obs() == obs[t]);

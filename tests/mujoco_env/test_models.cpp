@@ -96,6 +96,24 @@ TEST_CASE("hopper.xml reproduces Gym's compiled Hopper") { check_model("hopper",
 TEST_CASE("inverted_pendulum.xml reproduces Gym's compiled InvertedPendulum") {
   check_model("inverted_pendulum", "inverted_pendulum.xml");
 }
+TEST_CASE("half_cheetah.xml reproduces Gym's compiled HalfCheetah") {
+  check_model("half_cheetah", "half_cheetah.xml");
+}
+TEST_CASE("ant.xml reproduces Gym's compiled Ant") { check_model("ant", "ant.xml"); }
+TEST_CASE("humanoid.xml reproduces Gym's compiled Humanoid, tendons included") {
+  check_model("humanoid", "humanoid.xml");
+}
+TEST_CASE("swimmer.xml reproduces Gym's compiled Swimmer") {
+  check_model("swimmer", "swimmer.xml");
+}
+TEST_CASE(
+    "inverted_double_pendulum.xml reproduces Gym's compiled InvertedDoublePendulum, site "
+    "included") {
+  check_model("inverted_double_pendulum", "inverted_double_pendulum.xml");
+}
+TEST_CASE("reacher.xml reproduces Gym's compiled Reacher") {
+  check_model("reacher", "reacher.xml");
+}
 
 }  // namespace
 }  // namespace mdpo::env

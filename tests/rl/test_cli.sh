@@ -20,7 +20,7 @@ expect 2 "usage: mdpo train [--flag value ...]   train an agent (mdpo train --he
 expect 2 "mdpo: unknown command 'fly'" fly
 expect 2 "mdpo: unknown flag --bogus (see mdpo train --help)" train --bogus 1
 expect 2 "mdpo: --gamma: expected a finite number, got 'nan'" train --gamma nan
-expect 2 "mdpo: unknown environment 'Foo-v1' (known: Walker2d-v4, Hopper-v4, InvertedPendulum-v4)" \
+expect 2 "mdpo: unknown environment 'Foo-v1' (known: Walker2d-v4, Hopper-v4, HalfCheetah-v4, Ant-v4, Humanoid-v4, Swimmer-v4, InvertedPendulum-v4, InvertedDoublePendulum-v4, Reacher-v4)" \
   train --env Foo-v1 --run-dir /tmp/mdpo_cli_unused
 expect 2 "mdpo: --resume: needs --run-dir" train --resume
 expect 1 "mdpo: /nonexistent/policy.bin: cannot open: No such file or directory" eval /nonexistent/policy.bin
