@@ -1,6 +1,6 @@
 // Env steps per second of each task next to raw MuJoCo on the same model (ctrl, frame_skip x
 // mj_step), so the env layer's cost reads as a ratio. Both run the same fixed random actions and
-// reset every 1000 steps; the env's episodes are not cut at termination, so both simulate the
+// reset every 1000 steps whatever the task's time limit; the env's episodes are not cut at termination, so both simulate the
 // same kind of states.
 #include <benchmark/benchmark.h>
 
@@ -65,10 +65,19 @@ void BM_RawMujoco(benchmark::State& state, const char* id) {
   state.counters["steps/s"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-const char* const kIds[] = {"Walker2d-v4", "Hopper-v4", "InvertedPendulum-v4"};
+// Every task, and Ant with its contact forces in the observation.
+const std::vector<std::string>& ids() {
+  static const std::vector<std::string> all = [] {
+    std::vector<std::string> v = mdpo::env::env_ids();
+    v.push_back("Ant-v4:use_contact_forces=true");
+    return v;
+  }();
+  return all;
+}
 
 int register_all() {
-  for (const char* id : kIds) {
+  for (const std::string& s : ids()) {
+    const char* id = s.c_str();
     benchmark::RegisterBenchmark((std::string("BM_Env/") + id).c_str(), BM_Env, id);
     benchmark::RegisterBenchmark((std::string("BM_RawMujoco/") + id).c_str(), BM_RawMujoco, id);
   }
