@@ -69,3 +69,14 @@ if(NOT MDPO_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
             ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test)
 endif()
+
+# Sweeps: the local runner (stop, resume, aggregate) and the Slurm runner on a real local cluster
+# (.ci/run starts it; skipped without one outside CI).
+add_test(NAME "sweep: a stopped local sweep resumes, keeps finished runs, and aggregates"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_local.sh $<TARGET_FILE:mdpo>
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_local)
+add_test(NAME "sweep: a Slurm job array finishes, a stopped run resumes on resubmission"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_slurm.sh $<TARGET_FILE:mdpo>
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_slurm)
+set_tests_properties("sweep: a Slurm job array finishes, a stopped run resumes on resubmission"
+  PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

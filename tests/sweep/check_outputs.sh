@@ -1,0 +1,15 @@
+# Sourced by the sweep tests: checks that every run of sweep folder $1 finished with complete
+# outputs (exit status 0, config.json, policy.bin, 4 evaluations, progress up to 4000 steps).
+check_outputs() {
+  local d=$1 n=0
+  for run in "$d"/runs/*/; do
+    n=$((n + 1))
+    for f in config.json progress.csv eval.csv checkpoint.bin policy.bin; do
+      [[ -s $run/$f ]] || { echo "FAIL: $run$f missing"; return 1; }
+    done
+    [[ $(wc -l < "$run/eval.csv") -eq 5 ]] || { echo "FAIL: $run eval.csv has $(wc -l < "$run/eval.csv") lines"; return 1; }
+    [[ $(tail -n 1 "$run/progress.csv" | cut -d, -f1) == 4000 ]] || { echo "FAIL: $run progress.csv stops early"; return 1; }
+  done
+  [[ $n -eq 4 ]] || { echo "FAIL: $n runs, expected 4"; return 1; }
+  for s in "$d"/status/*; do [[ $(cat "$s") == 0 ]] || { echo "FAIL: $s = $(cat "$s")"; return 1; }; done
+}

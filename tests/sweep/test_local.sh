@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The local runner: a sweep stopped by SIGTERM mid-way and started again finishes every run,
+# leaves the finished ones alone (their policy.bin untouched) and resumes the stopped ones from
+# their checkpoints; then the aggregation writes both figures and the table.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+export MDPO=$1
+work=$2
+source "$here/check_outputs.sh"
+rm -rf "$work" && mkdir -p "$work"
+d=$work/sweep
+
+"$root/scripts/sweep" local "$here/tiny.json" --dir "$d" --jobs 2 > "$work/first.log" 2>&1 &
+runner=$!
+# Stop once runs 0 and 1 finished and a later run has a checkpoint but no status yet.
+for _ in $(seq 600); do
+  if [[ -f $d/status/0 && -f $d/status/1 ]] && ls "$d"/runs/mdpo-auto*/checkpoint.bin > /dev/null 2>&1 &&
+     [[ ! -f $d/status/2 || ! -f $d/status/3 ]]; then break; fi
+  sleep 0.05
+done
+kill -TERM "$runner"
+wait "$runner" && { echo "FAIL: the stopped sweep reported success"; exit 1; }
+finished=$(cd "$d" && for i in 0 1 2 3; do [[ $(cat status/$i 2>/dev/null) == 0 ]] && echo $i; done || true)
+[[ -n $finished ]] || { echo "FAIL: no run finished before the stop"; exit 1; }
+stat -c '%Y %n' "$d"/runs/*/policy.bin > "$work/policies_before" 2>/dev/null || true
+
+"$root/scripts/sweep" local "$here/tiny.json" --dir "$d" --jobs 2 > "$work/second.log" 2>&1
+check_outputs "$d"
+grep -q "runs already finished" "$work/second.log"
+while read -r mtime path; do
+  [[ $(stat -c '%Y' "$path") == "$mtime" ]] || { echo "FAIL: finished run redone: $path"; exit 1; }
+done < "$work/policies_before"
+grep -lq "resuming" "$d"/logs/*.log || { echo "FAIL: no run resumed from a checkpoint"; exit 1; }
+
+"$root/scripts/aggregate" "$d" --budgets 2000,4000 > "$work/aggregate.log"
+for f in returns.png coef.png results.md; do [[ -s $d/figures/$f ]] || { echo "FAIL: $f"; exit 1; }; done
+[[ $(grep -c "InvertedPendulum-v4 | 2 |" "$d/figures/results.md") -eq 2 ]]
+echo "local sweep: stopped, resumed, finished; figures and table written"
