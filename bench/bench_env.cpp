@@ -1,7 +1,7 @@
 // Env steps per second of each task next to raw MuJoCo on the same model (ctrl, frame_skip x
 // mj_step), so the env layer's cost reads as a ratio. Both run the same fixed random actions and
-// reset every 1000 steps whatever the task's time limit; the env's episodes are not cut at termination, so both simulate the
-// same kind of states.
+// reset every 1000 steps whatever the task's time limit; the env's episodes are not cut at
+// termination, so both simulate the same kind of states.
 #include <benchmark/benchmark.h>
 
 #include <random>

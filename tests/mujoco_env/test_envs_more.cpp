@@ -42,7 +42,8 @@ StepResult run(MujocoEnv& e, int k, std::uint64_t seed) {
   return r;
 }
 
-TEST_CASE("HalfCheetah and Swimmer: obs = positions then unclipped qvel, reward forward - control cost") {
+TEST_CASE(
+    "HalfCheetah and Swimmer: obs = positions then unclipped qvel, reward forward - control cost") {
   struct Case {
     const char* id;
     int first_pos;
