@@ -187,9 +187,12 @@ void MujocoEnv::restore(const EnvState& s) {
   // does anyway, so the continuation is the same.
   mj_forward(m, data_);
   mj_rnePostConstraint(m, data_);
-  // mj_forward wrote its own solution into the solver's warm start; the captured one is what
-  // the next step started from when the state was captured.
+  // mj_forward wrote its own solution into the solver's warm start, and normalized free and
+  // ball joints' quaternions in qpos in place (not idempotent in floating point: normalizing
+  // twice differs in the last bit, measured on Ant); the captured values are what the next
+  // step started from.
   std::copy(s.qacc_warmstart.begin(), s.qacc_warmstart.end(), data_->qacc_warmstart);
+  std::copy(s.qpos.begin(), s.qpos.end(), data_->qpos);
   rng_ = restored;
   steps_ = s.steps;
   obs_ = s.obs;

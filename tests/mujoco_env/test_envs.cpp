@@ -257,6 +257,23 @@ TEST_CASE("capture -> restore -> step reproduces the same trajectory bit for bit
   }
 }
 
+TEST_CASE("restore leaves qpos as captured: a free joint's quaternion is not renormalized") {
+  // mj_forward normalizes quaternions in qpos in place, and normalizing twice can change the
+  // last bit; the step after a restore must start from the captured qpos, as the original did.
+  auto e = make("Ant-v4");
+  e->reset(2);
+  const double q[4] = {0.9, 0.1, 0.2, 0.3};  // norm 0.975: MuJoCo normalizes it when stepping
+  std::copy(q, q + 4, e->data()->qpos + 3);
+  const EnvState s = e->capture();
+  std::vector<double> a(8, 0.3), after;
+  e->step(a.data());
+  after = e->obs();
+  e->restore(s);
+  CHECK(std::equal(s.qpos.begin(), s.qpos.end(), e->data()->qpos));
+  e->step(a.data());
+  CHECK(e->obs() == after);
+}
+
 TEST_CASE("bad input: a non-finite action, a missing or broken model, a MuJoCo error") {
   auto e = make("Hopper-v4");
   e->reset(1);
