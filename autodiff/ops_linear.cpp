@@ -78,16 +78,32 @@ Var<T> linear_relu(Var<T> x, Var<T> w, Var<T> b) {
 namespace {
 
 // linear_pair's layout: group g reads x whole (shared) or x's g-th k columns, and writes the
-// output's columns [g n, (g + 1) n). Its node: in = {x, w0, b0, w1, b1}, c = {relu, shared}.
+// output's columns [g n, (g + 1) n). Its node: in = {x, w0, b0, w1, b1}, c = {relu, shared,
+// mask}; bit g of mask says whether group g's output depends on a parameter being trained, so
+// that a frozen network beside a trained one (pi_k beside pi, V_target beside V) costs nothing
+// in the backward.
+constexpr const char* kPairOp = "linear_pair";
+
 struct PairLayout {
   bool shared;
   Index k, n;  // each layer's in and out
+  int mask;
   Index x0(int g) const { return shared ? 0 : g * k; }
 };
 
 template <class T>
 PairLayout pair_layout(Tape<T>& t, const Node<T>& n) {
-  return {n.c[1] != T(0), t.node(n.in[1]).value.rows(), n.value.cols() / 2};
+  return {n.c[1] != T(0), t.node(n.in[1]).value.rows(), n.value.cols() / 2,
+          static_cast<int>(n.c[2])};
+}
+
+// Which of x's groups carry a gradient: both if x needs one, unless x is itself a linear_pair
+// output read group by group, whose mask then says it exactly.
+template <class T>
+int input_mask(const Node<T>& x, bool shared) {
+  if (!x.needs_grad) return 0;
+  if (!shared && x.op == kPairOp) return static_cast<int>(x.c[2]);
+  return 3;
 }
 
 // Runs f(0) and f(1): on two threads if there are, each layer's data then staying in one
@@ -108,13 +124,27 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
   const PairLayout l = pair_layout(t, n);
   const bool relu = n.c[0] != T(0);
   Node<T>& x = t.node(n.in[0]);
+  const int x_mask = input_mask(x, l.shared);
   // Scratch before the threads start: the arena is not thread-safe.
   MatrixMap<T> g = relu ? t.scratch(n.adj.rows(), n.adj.cols()) : n.adj;
   std::array<MatrixMap<T>, 2> dx{MatrixMap<T>(nullptr, 0, 0), MatrixMap<T>(nullptr, 0, 0)};
   if (x.needs_grad && l.shared) {
     for (MatrixMap<T>& d : dx) new (&d) MatrixMap<T>(t.scratch(x.adj.rows(), l.k));
   }
-  for_pair([&](int grp) {
+  // With one group to differentiate (a frozen network beside a trained one), that group's
+  // products may split by columns over the threads instead (ad::product).
+  const bool solo = l.mask != 3;
+  auto mul = [solo](auto&& dst, const auto& a, const auto& b, bool add) {
+    if (solo) {
+      product(dst, a, b, add);
+    } else if (add) {
+      dst.noalias() += a * b;
+    } else {
+      dst.noalias() = a * b;
+    }
+  };
+  auto group = [&](int grp) {
+    if (!(l.mask >> grp & 1)) return;  // nothing trained upstream of this group
     Node<T>& w = t.node(n.in[1 + 2 * grp]);
     Node<T>& b = t.node(n.in[2 + 2 * grp]);
     auto gg = g.middleCols(grp * l.n, l.n);
@@ -123,23 +153,31 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
                        .select(n.adj.middleCols(grp * l.n, l.n).array(), T(0));
     }
     auto xg = x.value.middleCols(l.x0(grp), l.k);
-    if (w.needs_grad) w.adj.noalias() += xg.transpose() * gg;
+    if (w.needs_grad) mul(w.adj, xg.transpose(), gg, true);
     if (b.needs_grad) b.adj += gg.colwise().sum();
-    if (!x.needs_grad) return;
+    if (!(x_mask >> grp & 1)) return;
     if (l.shared) {
-      dx[grp].noalias() = gg * w.value.transpose();
+      mul(dx[grp], gg, w.value.transpose(), false);
     } else {
-      x.adj.middleCols(l.x0(grp), l.k).noalias() += gg * w.value.transpose();
+      mul(x.adj.middleCols(l.x0(grp), l.k), gg, w.value.transpose(), true);
     }
-  });
-  if (x.needs_grad && l.shared) x.adj += dx[0] + dx[1];  // in this order on any thread count
+  };
+  if (solo) {
+    group(l.mask == 2 ? 1 : 0);
+  } else {
+    for_pair(group);
+  }
+  if (x.needs_grad && l.shared) {  // in this order on any thread count
+    if (l.mask & 1) x.adj += dx[0];
+    if (l.mask & 2) x.adj += dx[1];
+  }
 }
 
 }  // namespace
 
 template <class T>
 Var<T> linear_pair(Var<T> x, Var<T> w0, Var<T> b0, Var<T> w1, Var<T> b1, bool relu) {
-  const char* op = "linear_pair";
+  const char* op = kPairOp;
   for (Var<T> v : {w0, b0, w1, b1}) detail::require_same_tape(op, x, v);
   if (w0.rows() != w1.rows() || w0.cols() != w1.cols() || b0.rows() != 1 || b1.rows() != 1 ||
       b0.cols() != w0.cols() || b1.cols() != w1.cols()) {
@@ -154,8 +192,15 @@ Var<T> linear_pair(Var<T> x, Var<T> w0, Var<T> b0, Var<T> w1, Var<T> b1, bool re
   }
   Var<T> y = x.tape().record(op, x.rows(), 2 * n, {x, w0, b0, w1, b1}, linear_pair_backward<T>);
   Node<T>& node = x.tape().node(y.id());
-  const PairLayout l{x.cols() == k, k, n};
-  node.c = {T(relu ? 1 : 0), T(l.shared ? 1 : 0)};
+  const bool shared = x.cols() == k;
+  const int x_mask = input_mask(x.node(), shared);
+  int mask = 0;
+  for (int g = 0; g < 2; ++g) {
+    const bool trains = (g == 0 ? w0 : w1).needs_grad() || (g == 0 ? b0 : b1).needs_grad();
+    if (trains || (x_mask >> g & 1)) mask |= 1 << g;
+  }
+  const PairLayout l{shared, k, n, mask};
+  node.c = {T(relu ? 1 : 0), T(shared ? 1 : 0), T(mask)};
   MatrixMap<T>& out = node.value;
   const MatrixMap<T>& xv = x.value();
   const std::array<const MatrixMap<T>*, 4> p{&w0.value(), &b0.value(), &w1.value(), &b1.value()};

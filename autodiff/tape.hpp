@@ -32,7 +32,7 @@ struct Node {
   MatrixMap<T> saved{nullptr, 0, 0};  // an intermediate the op keeps for its backward
   BackwardFn<T> backward = nullptr;
   std::array<int, 5> in{-1, -1, -1, -1, -1};  // input node ids (linear_pair has 5)
-  std::array<T, 2> c{};                       // the op's constants (exponent, bounds, ...)
+  std::array<T, 3> c{};                       // the op's constants (exponent, bounds, ...)
   const char* op = "";
   bool needs_grad = false;
   bool is_param = false;  // adj is the parameter's own grad buffer

@@ -51,6 +51,11 @@ ParameterSet<T> MLP<T>::parameters() {
 
 template <class T>
 Var<T> forward_pair(Tape<T>& t, MLP<T>& a, MLP<T>& b, Var<T> x, Grad grad) {
+  return forward_pair(t, a, b, x, grad, grad);
+}
+
+template <class T>
+Var<T> forward_pair(Tape<T>& t, MLP<T>& a, MLP<T>& b, Var<T> x, Grad grad_a, Grad grad_b) {
   std::vector<Linear<T>>& la = a.layers();
   std::vector<Linear<T>>& lb = b.layers();
   bool same = la.size() == lb.size() && a.relu_last() == b.relu_last();
@@ -58,17 +63,20 @@ Var<T> forward_pair(Tape<T>& t, MLP<T>& a, MLP<T>& b, Var<T> x, Grad grad) {
     same = la[i].in() == lb[i].in() && la[i].out() == lb[i].out();
   }
   if (!same) throw std::invalid_argument("forward_pair: the two MLPs differ in sizes");
-  auto leaf = [&](Param<T>& p) { return grad == Grad::kTrain ? t.param(p) : t.frozen(p); };
+  auto leaf = [&](Param<T>& p, Grad g) { return g == Grad::kTrain ? t.param(p) : t.frozen(p); };
   for (std::size_t i = 0; i < la.size(); ++i) {
     const bool relu = i + 1 < la.size() || a.relu_last();
-    x = ad::linear_pair(x, leaf(la[i].weight), leaf(la[i].bias), leaf(lb[i].weight),
-                        leaf(lb[i].bias), relu);
+    x = ad::linear_pair(x, leaf(la[i].weight, grad_a), leaf(la[i].bias, grad_a),
+                        leaf(lb[i].weight, grad_b), leaf(lb[i].bias, grad_b), relu);
   }
   return x;
 }
 
 template Var<float> forward_pair(Tape<float>&, MLP<float>&, MLP<float>&, Var<float>, Grad);
 template Var<double> forward_pair(Tape<double>&, MLP<double>&, MLP<double>&, Var<double>, Grad);
+template Var<float> forward_pair(Tape<float>&, MLP<float>&, MLP<float>&, Var<float>, Grad, Grad);
+template Var<double> forward_pair(Tape<double>&, MLP<double>&, MLP<double>&, Var<double>, Grad,
+                                  Grad);
 template class Linear<float>;
 template class Linear<double>;
 template class MLP<float>;

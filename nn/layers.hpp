@@ -57,6 +57,10 @@ class MLP {
 // [a(x) b(x)]. Twin critics run this way, each on its own thread when there are two.
 template <class T>
 Var<T> forward_pair(Tape<T>& t, MLP<T>& a, MLP<T>& b, Var<T> x, Grad grad = Grad::kTrain);
+// The same with a gradient mode each (a trained network beside a frozen one, e.g. V and V_target)
+// and, when x has twice a's input width, x = [x_a x_b]: each network on its own input.
+template <class T>
+Var<T> forward_pair(Tape<T>& t, MLP<T>& a, MLP<T>& b, Var<T> x, Grad grad_a, Grad grad_b);
 
 extern template class Linear<float>;
 extern template class Linear<double>;

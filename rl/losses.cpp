@@ -125,8 +125,12 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
                         MdpoCritics<T> c, T lambda_, T tsallis_q, T gamma) {
   check_batch(batch);
   Var<T> obs = t.input(batch.obs), act = t.input(batch.actions);
+  // [V(s) V_target(s')] as one pair graph (V trained, V_target frozen).
+  Var<T> v_pair =
+      nn::forward_pair(t, c.v, c.v_target, ad::concat_cols(obs, t.input(batch.next_obs)),
+                       Grad::kTrain, Grad::kFrozen);
   // Q target: r + gamma (1 - d) V_target(s'), no gradient.
-  Var<T> v_next = c.v_target(t, t.input(batch.next_obs), Grad::kFrozen);
+  Var<T> v_next = stop_gradient(ad::slice_cols(v_pair, 1, 1));
   Var<T> y_q = t.input(batch.rewards) + gamma * (T(1) - t.input(batch.terminated)) * v_next;
   // V target: min(Q1, Q2)(s, a~) - lambda l_q(a~|s; theta), no gradient.
   Var<T> a = stop_gradient(s.action);
@@ -134,7 +138,8 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   nn::MLP<T>& tq2 = c.v_target_q2 ? *c.v_target_q2 : c.q2;
   Var<T> min_q = min_pair(q_values(t, tq1, tq2, obs, a, Grad::kFrozen));
   Var<T> y_v = min_q - lambda_ * stop_gradient(q_log(s.log_prob_dims, tsallis_q));
-  return half_mse_sum(q_values(t, c.q1, c.q2, obs, act), y_q) + half_mse(c.v(t, obs), y_v);
+  return half_mse_sum(q_values(t, c.q1, c.q2, obs, act), y_q) +
+         half_mse(ad::slice_cols(v_pair, 0, 1), y_v);
 }
 
 #define MDPO_INSTANTIATE(T)                                                                        \

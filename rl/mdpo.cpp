@@ -49,9 +49,9 @@ class Mdpo final : public Agent {
     t.reset();
     const float lambda = std::exp(log_lambda_.value(0));
     Var<float> obs = t.input(b.obs);
-    PolicySample<float> s = policy_.sample(t, obs, t.input(eps));  // 1.
-    PolicyDist<float> old = old_policy_.dist(t, obs, nn::Grad::kFrozen);
-    MdpoCoefficients<float> k;  // 2.
+    PolicyDist<float> old;  // pi_k at s, frozen, computed beside the sample (one pair graph)
+    PolicySample<float> s = policy_.sample_beside(t, obs, t.input(eps), old_policy_, old);  // 1.
+    MdpoCoefficients<float> k;                                                              // 2.
     k.bregman_step = static_cast<float>(c_.bregman_step);
     k.lambda_ = lambda;
     k.tsallis_q = static_cast<float>(c_.tsallis_q);

@@ -32,20 +32,47 @@ PolicyDist<T> TanhGaussianPolicy<T>::dist(Tape<T>& t, Var<T> obs, Grad grad) {
   }
   Var<T> h = trunk_(t, obs, grad);
   Var<T> mu = mu_head_(t, h, false, grad);
-  Var<T> raw = log_std_head_(t, h, false, grad);
-  Var<T> log_std;
+  return {mu, bound_log_std(log_std_head_(t, h, false, grad))};
+}
+
+template <class T>
+Var<T> TanhGaussianPolicy<T>::bound_log_std(Var<T> raw) const {
   if (config_.log_std_bound == LogStdBound::kClamp) {
-    log_std = ad::clamp(raw, T(kLogStdMin), T(kLogStdMax));
-  } else {
-    const T half_range = T(0.5 * (kTanhLogStdMax - kTanhLogStdMin));
-    log_std = (ad::tanh(raw) + T(1)) * half_range + T(kTanhLogStdMin);
+    return ad::clamp(raw, T(kLogStdMin), T(kLogStdMax));
   }
-  return {mu, log_std};
+  const T half_range = T(0.5 * (kTanhLogStdMax - kTanhLogStdMin));
+  return (ad::tanh(raw) + T(1)) * half_range + T(kTanhLogStdMin);
 }
 
 template <class T>
 PolicySample<T> TanhGaussianPolicy<T>::sample(Tape<T>& t, Var<T> obs, Var<T> eps, Grad grad) {
-  PolicyDist<T> d = dist(t, obs, grad);
+  return sample_of(dist(t, obs, grad), obs, eps);
+}
+
+template <class T>
+PolicySample<T> TanhGaussianPolicy<T>::sample_beside(Tape<T>& t, Var<T> obs, Var<T> eps,
+                                                     TanhGaussianPolicy& other,
+                                                     PolicyDist<T>& other_dist) {
+  if (obs.cols() != config_.obs_dim || other.config_.obs_dim != config_.obs_dim ||
+      other.config_.act_dim != config_.act_dim ||
+      other.config_.log_std_bound != config_.log_std_bound) {
+    throw std::invalid_argument("policy: sample_beside needs two policies of the same shape");
+  }
+  const Index a = config_.act_dim;
+  Var<T> h = nn::forward_pair(t, trunk_, other.trunk_, obs, Grad::kTrain, Grad::kFrozen);
+  auto heads = [&](nn::Linear<T>& mine, nn::Linear<T>& theirs) {  // [mine(h) theirs(h_k)]
+    return ad::linear_pair(h, t.param(mine.weight), t.param(mine.bias), t.frozen(theirs.weight),
+                           t.frozen(theirs.bias), false);
+  };
+  Var<T> mu = heads(mu_head_, other.mu_head_);
+  Var<T> raw = heads(log_std_head_, other.log_std_head_);
+  other_dist = {ad::slice_cols(mu, a, a), other.bound_log_std(ad::slice_cols(raw, a, a))};
+  return sample_of({ad::slice_cols(mu, 0, a), bound_log_std(ad::slice_cols(raw, 0, a))}, obs, eps);
+}
+
+template <class T>
+PolicySample<T> TanhGaussianPolicy<T>::sample_of(const PolicyDist<T>& d, Var<T> obs,
+                                                 Var<T> eps) const {
   if (eps.rows() != obs.rows() || eps.cols() != config_.act_dim) {
     throw std::invalid_argument("policy: noise is " + ad::shape_of(eps.value()) + ", expected " +
                                 ad::shape_str(obs.rows(), config_.act_dim));

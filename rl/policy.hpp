@@ -57,11 +57,19 @@ class TanhGaussianPolicy {
   // eps: B x A standard normal noise, fixed by the caller.
   PolicySample<T> sample(Tape<T>& t, Var<T> obs, Var<T> eps, Grad grad = Grad::kTrain);
   Var<T> deterministic_action(Tape<T>& t, Var<T> obs);  // tanh(mu), no gradient
+  // This policy's sample at obs, and another policy's Gaussian at the same states, frozen (MDPO's
+  // pi_k): the two networks as one graph of linear_pair layers, each on its own thread when
+  // there are two. The same values as sample() and other.dist(..., kFrozen).
+  PolicySample<T> sample_beside(Tape<T>& t, Var<T> obs, Var<T> eps, TanhGaussianPolicy& other,
+                                PolicyDist<T>& other_dist);
 
   nn::ParameterSet<T> parameters();
   const PolicyConfig& config() const { return config_; }
 
  private:
+  Var<T> bound_log_std(Var<T> raw) const;
+  PolicySample<T> sample_of(const PolicyDist<T>& d, Var<T> obs, Var<T> eps) const;
+
   PolicyConfig config_;
   nn::MLP<T> trunk_;
   nn::Linear<T> mu_head_, log_std_head_;

@@ -129,3 +129,50 @@ TEST_CASE("policy: wrong observation or noise shapes are errors") {
 
 }  // namespace
 }  // namespace mdpo::rl::test
+
+namespace mdpo::rl::test {
+namespace {
+
+// MDPO's policy loss on the sample and pi_k's Gaussian, either computed apart or beside each
+// other as one pair graph (what the agent runs).
+V policy_loss(Tape<double>& t, Fixture& f, bool beside) {
+  MdpoCoefficients<double> k;
+  k.lambda_ = 0.3;
+  V obs = t.input(f.batch.obs), eps = t.input(f.eps);
+  if (!beside) {
+    PolicyDist<double> old = f.old_policy.dist(t, obs, Grad::kFrozen);
+    return mdpo_policy_loss<double>(t, obs, f.policy.sample(t, obs, eps), old, f.q1, k);
+  }
+  PolicyDist<double> old;
+  PolicySample<double> s = f.policy.sample_beside(t, obs, eps, f.old_policy, old);
+  return mdpo_policy_loss<double>(t, obs, s, old, f.q1, k);
+}
+
+TEST_CASE("policy: sample_beside = sample and the other's dist, values and gradients") {
+  for (LogStdBound bound : {LogStdBound::kClamp, LogStdBound::kTanh}) {
+    Fixture f;
+    f.policy = Policy(PolicyConfig{kObs, kAct, {8, 8}, bound}, f.rng);
+    f.old_policy = f.policy;
+    Fixture::perturb(f.old_policy.parameters(), 0.05, 21);
+    auto beside = [&](Tape<double>& t) { return policy_loss(t, f, true); };
+    expect_gradients("mdpo policy loss, beside", beside, f.policy.parameters());
+    for (ad::Param<double>* p : f.policy.parameters()) p->zero_grad();
+    for (ad::Param<double>* p : f.old_policy.parameters()) p->zero_grad();
+    Tape<double> t;
+    V a = policy_loss(t, f, false);
+    t.backward(a);
+    std::vector<M> apart;
+    for (ad::Param<double>* p : f.policy.parameters()) apart.push_back(p->grad), p->zero_grad();
+    V b = policy_loss(t, f, true);
+    t.backward(b);
+    CHECK(std::abs(a.item() - b.item()) < 1e-14);
+    std::size_t i = 0;
+    for (ad::Param<double>* p : f.policy.parameters()) {
+      CHECK((p->grad - apart[i++]).cwiseAbs().maxCoeff() < 1e-13);
+    }
+    CHECK(all_zero(f.old_policy.parameters()));  // pi_k is frozen
+  }
+}
+
+}  // namespace
+}  // namespace mdpo::rl::test
