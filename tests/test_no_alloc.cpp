@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "autodiff/autodiff.hpp"
+#include "autodiff/threads.hpp"
 #include "nn/adam.hpp"
 #include "nn/layers.hpp"
 #include "rl/agents.hpp"
@@ -210,7 +211,9 @@ TEST_CASE("Adam steps, Polyak updates and assignments allocate nothing") {
   CHECK(c.news == 0);
 }
 
-TEST_CASE("a whole SAC or MDPO-Auto gradient step, replay sampling included, allocates nothing") {
+TEST_CASE(
+    "a whole SAC or MDPO-Auto gradient step, replay sampling included, allocates nothing, on 1 and "
+    "2 threads") {
   rl::AgentConfig c;
   c.obs_dim = 17;
   c.act_dim = 6;
@@ -224,8 +227,9 @@ TEST_CASE("a whole SAC or MDPO-Auto gradient step, replay sampling included, all
     for (float& a : act) a = static_cast<float>(rng.uniform(-1, 1));
     buffer.add(obs.data(), act.data(), rng.normal(), next.data(), k % 100 == 0, false);
   }
-  for (bool sac : {true, false}) {
-    INFO(std::string(sac ? "SAC" : "MDPO-Auto"));
+  for (auto [sac, threads] : {std::pair{true, 1}, {false, 1}, {true, 2}, {false, 2}}) {
+    INFO(std::string(sac ? "SAC" : "MDPO-Auto") << " on " << threads << " threads");
+    set_threads(threads);
     c.old_policy_interval = 2;  // the pi_k copy is part of the measured steps
     std::unique_ptr<rl::Agent> agent = sac ? rl::make_sac(c, 1) : rl::make_mdpo(c, 1);
     rl::Batch<float> batch;
@@ -241,6 +245,7 @@ TEST_CASE("a whole SAC or MDPO-Auto gradient step, replay sampling included, all
     Counted n = allocations_of([&] {
       for (int i = 0; i < 3; ++i) step();
     });
+    set_threads(1);
     CHECK(n.mallocs == 0);
     CHECK(n.news == 0);
   }
