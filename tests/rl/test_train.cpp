@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "mujoco_env/env.hpp"
 #include "rl/trainer.hpp"
 
 namespace mdpo::rl {
@@ -78,6 +79,26 @@ TEST_CASE("train: two runs with the same seed write identical CSVs (wall clock a
     CHECK(fs::exists(a + "/config.json"));
     fs::remove_all(a);
     fs::remove_all(b);
+  }
+}
+
+TEST_CASE("train: mdpo train runs and evaluates on every task") {
+  std::vector<std::string> ids = env::env_ids();
+  ids.push_back("Ant-v4:use_contact_forces=true");
+  for (const std::string& id : ids) {
+    INFO(id);
+    const std::string d = temp_dir("task");
+    TrainConfig c = small("mdpo-auto", d, 500);
+    c.env = id;
+    c.eval_episodes = 1;
+    train(c, quiet);
+    std::ifstream eval(d + "/eval.csv");
+    std::string header, row;
+    std::getline(eval, header);
+    CHECK(std::getline(eval, row));  // the evaluation at step 400
+    CHECK(row.rfind("400,", 0) == 0);
+    CHECK(fs::exists(d + "/policy.bin"));
+    fs::remove_all(d);
   }
 }
 
