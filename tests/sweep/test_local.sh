@@ -11,6 +11,21 @@ source "$here/check_outputs.sh"
 rm -rf "$work" && mkdir -p "$work"
 d=$work/sweep
 
+# Bad sweep files: one line naming the problem, exit status 2.
+expect_error() {  # file content, expected message
+  printf '%s' "$1" > "$work/bad.json"
+  set +e
+  out=$("$root/scripts/sweep" plan "$work/bad.json" --dir "$work/bad" 2>&1)
+  status=$?
+  set -e
+  [[ $status -eq 2 && $out == "sweep: $work/bad.json: $2"* && $(wc -l <<< "$out") -eq 1 ]] ||
+    { echo "FAIL: for $1 got status $status and [$out], expected 2 and [$2...]"; exit 1; }
+}
+expect_error '{"algorithms": {"sac": []}, "envs": ["Hopper-v4"]}' "'seeds' must be a non-empty list"
+expect_error '{"algorithms": {"sac": []}, "envs": [], "seeds": [0]}' "'envs' must be a non-empty list"
+expect_error '{"algorithms": {"sac": []}, "envs": ["Hopper-v4"], "seeds": [0], "sedes": 1}' "unknown key 'sedes'"
+expect_error '{"algorithms": ' "Expecting value"
+
 "$root/scripts/sweep" local "$here/tiny.json" --dir "$d" --jobs 2 > "$work/first.log" 2>&1 &
 runner=$!
 # Stop once runs 0 and 1 finished and a later run has a checkpoint but no status yet.
