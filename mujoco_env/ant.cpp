@@ -36,8 +36,7 @@ class Ant final : public MujocoEnv {
   void observe(std::vector<double>& obs) override {
     const mjModel* m = model();
     const mjData* d = data();
-    double* out = std::copy(d->qpos + 2, d->qpos + m->nq, obs.data());
-    out = std::copy(d->qvel, d->qvel + m->nv, out);
+    double* out = positions_and_velocities(m, d, obs, 2);
     if (contact_forces_) {
       copy_clipped(d->cfrc_ext, 6 * m->nbody, -kContactForceBound, kContactForceBound, out);
     }

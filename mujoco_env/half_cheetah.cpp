@@ -25,8 +25,7 @@ class HalfCheetah final : public MujocoEnv {
   }
 
   void observe(std::vector<double>& obs) override {
-    double* out = std::copy(data()->qpos + 1, data()->qpos + model()->nq, obs.data());
-    std::copy(data()->qvel, data()->qvel + model()->nv, out);
+    positions_and_velocities(model(), data(), obs, 1);
   }
 
  public:

@@ -26,7 +26,7 @@ class Hopper final : public MujocoEnv {
   void reset_noise(double* qpos, double* qvel) override { add_uniform_noise(qpos, qvel, kNoise); }
 
   void observe(std::vector<double>& obs) override {
-    positions_and_clipped_velocities(model(), data(), obs);
+    positions_and_velocities(model(), data(), obs, 1, 10.0);
   }
 
   bool healthy() const {

@@ -51,8 +51,7 @@ class Humanoid final : public MujocoEnv {
   void observe(std::vector<double>& obs) override {
     const mjModel* m = model();
     const mjData* d = data();
-    double* out = std::copy(d->qpos + 2, d->qpos + m->nq, obs.data());
-    out = std::copy(d->qvel, d->qvel + m->nv, out);
+    double* out = positions_and_velocities(m, d, obs, 2);
     out = std::copy(d->cinert, d->cinert + 10 * m->nbody, out);
     out = std::copy(d->cvel, d->cvel + 6 * m->nbody, out);
     out = std::copy(d->qfrc_actuator, d->qfrc_actuator + m->nv, out);

@@ -205,10 +205,10 @@ double ctrl_cost(const double* action, int n, double weight) {
   return weight * s;
 }
 
-void positions_and_clipped_velocities(const mjModel* m, const mjData* d, std::vector<double>& obs,
-                                      int start) {
+double* positions_and_velocities(const mjModel* m, const mjData* d, std::vector<double>& obs,
+                                 int start, double clip) {
   double* out = std::copy(d->qpos + start, d->qpos + m->nq, obs.data());
-  copy_clipped(d->qvel, m->nv, -10.0, 10.0, out);
+  return copy_clipped(d->qvel, m->nv, -clip, clip, out);
 }
 
 double mass_centre_x(const mjModel* m, const mjData* d) {

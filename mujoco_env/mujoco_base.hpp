@@ -6,6 +6,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <cmath>
 #include <memory>
 #include <random>
 #include <string>
@@ -89,9 +90,11 @@ class MujocoEnv : public Env {
 
 // Shared building blocks of the locomotion tasks.
 double ctrl_cost(const double* action, int n, double weight);
-// qpos[start:] then clip(qvel, -10, 10): the observation of Walker2d and Hopper (start 1).
-void positions_and_clipped_velocities(const mjModel* m, const mjData* d, std::vector<double>& obs,
-                                      int start = 1);
+// qpos[start:] then qvel, clipped to +-clip (no clipping by default), into obs from its start;
+// returns the position after them. Walker2d and Hopper: start 1, clip 10; HalfCheetah start 1;
+// Ant, Humanoid and Swimmer start 2.
+double* positions_and_velocities(const mjModel* m, const mjData* d, std::vector<double>& obs,
+                                 int start, double clip = HUGE_VAL);
 // The mass centre's x: sum(body_mass * xipos) / sum(body_mass), Humanoid's forward measure.
 double mass_centre_x(const mjModel* m, const mjData* d);
 // Copies n values, each clipped to [lo, hi], to out; returns out + n.

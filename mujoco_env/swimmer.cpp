@@ -21,8 +21,7 @@ class Swimmer final : public MujocoEnv {
   void reset_noise(double* qpos, double* qvel) override { add_uniform_noise(qpos, qvel, kNoise); }
 
   void observe(std::vector<double>& obs) override {
-    double* out = std::copy(data()->qpos + 2, data()->qpos + model()->nq, obs.data());
-    std::copy(data()->qvel, data()->qvel + model()->nv, out);
+    positions_and_velocities(model(), data(), obs, 2);
   }
 
  public:

@@ -7,18 +7,11 @@
 #include <fstream>
 #include <random>
 
+#include "make_env.hpp"
 #include "mujoco_env/mujoco_base.hpp"
 
 namespace mdpo::env {
 namespace {
-
-std::unique_ptr<MujocoEnv> make(const std::string& id) {
-  std::unique_ptr<Env> e = make_env(id);
-  auto* m = dynamic_cast<MujocoEnv*>(e.get());
-  REQUIRE(m != nullptr);
-  e.release();
-  return std::unique_ptr<MujocoEnv>(m);
-}
 
 std::vector<double> random_action(const Env& e, std::mt19937_64& rng) {
   std::vector<double> a(static_cast<std::size_t>(e.act_dim()));

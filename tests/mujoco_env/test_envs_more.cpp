@@ -6,18 +6,11 @@
 #include <cmath>
 #include <random>
 
+#include "make_env.hpp"
 #include "mujoco_env/mujoco_base.hpp"
 
 namespace mdpo::env {
 namespace {
-
-std::unique_ptr<MujocoEnv> make(const std::string& id) {
-  std::unique_ptr<Env> e = make_env(id);
-  auto* m = dynamic_cast<MujocoEnv*>(e.get());
-  REQUIRE(m != nullptr);
-  e.release();
-  return std::unique_ptr<MujocoEnv>(m);
-}
 
 std::vector<double> action_of(const Env& e, std::uint64_t seed, double scale = 1.0) {
   std::mt19937_64 rng(seed);
