@@ -197,12 +197,14 @@ class Trainer {
         row.steps_per_second > 0
             ? static_cast<double>(c_.total_timesteps - k_.step) / row.steps_per_second
             : 0;
+    char coef[32] = "-";  // before the first update there is no coefficient to show
+    if (row.updates) std::snprintf(coef, sizeof coef, "%.4g", row.metrics.coef / row.updates);
     char line[256];
-    std::snprintf(line, sizeof line, "step %lld/%lld  %.0f steps/s  ETA %.0fs  eval %s  %s %.4g",
+    std::snprintf(line, sizeof line, "step %lld/%lld  %.0f steps/s  ETA %.0fs  eval %s  %s %s",
                   static_cast<long long>(k_.step), static_cast<long long>(c_.total_timesteps),
                   row.steps_per_second, eta,
                   last_eval_.empty() ? "-" : std::to_string(mean(last_eval_)).c_str(),
-                  agent_->coef_name(), row.updates ? row.metrics.coef / row.updates : NAN);
+                  agent_->coef_name(), coef);
     if (isatty(STDERR_FILENO)) {
       log_ << '\r' << line << "\x1b[K" << std::flush;
     } else {
