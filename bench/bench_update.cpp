@@ -3,6 +3,8 @@
 // sum of the raw Eigen GEMMs of its shapes: the roofline this engine can reach.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <string>
 #include <vector>
 
 #include "autodiff/threads.hpp"
@@ -153,6 +155,53 @@ void run_gemms(benchmark::State& state, const std::vector<Gemm>& gemms) {
 }
 
 void BM_SacGemmRoofline(benchmark::State& state) { run_gemms(state, sac_update_gemms()); }
+
+// Each distinct product of one SAC update alone, repeated on the same operands (hot cache), on
+// 1 thread: where the roofline's time goes. The counter `count` is how often the update runs it.
+void BM_SacGemmShape(benchmark::State& state, Gemm x, int count) {
+  mdpo::ad::set_threads(1);
+  Mat a = x.ta ? Mat::Random(x.k, x.m) : Mat::Random(x.m, x.k);
+  Mat b = x.tb ? Mat::Random(x.n, x.k) : Mat::Random(x.k, x.n);
+  Mat c = Mat::Zero(x.m, x.n);
+  for (auto _ : state) {
+    if (x.ta) {
+      mdpo::ad::product(c, a.transpose(), b, true);
+    } else if (x.tb) {
+      mdpo::ad::product(c, a, b.transpose(), true);
+    } else {
+      mdpo::ad::product(c, a, b, true);
+    }
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["count"] = count;
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * static_cast<double>(x.m * x.k * x.n),
+                                                 benchmark::Counter::kIsIterationInvariantRate,
+                                                 benchmark::Counter::kIs1000);
+}
+
+int register_shapes() {
+  std::vector<std::pair<Gemm, int>> distinct;
+  for (const Gemm& x : sac_update_gemms()) {
+    auto same = [&](const std::pair<Gemm, int>& d) {
+      return d.first.m == x.m && d.first.k == x.k && d.first.n == x.n && d.first.ta == x.ta &&
+             d.first.tb == x.tb;
+    };
+    auto it = std::find_if(distinct.begin(), distinct.end(), same);
+    if (it == distinct.end()) {
+      distinct.push_back({x, 1});
+    } else {
+      ++it->second;
+    }
+  }
+  for (const auto& [x, count] : distinct) {
+    const std::string name = "BM_SacGemmShape/" + std::to_string(x.m) + "x" + std::to_string(x.k) +
+                             "x" + std::to_string(x.n) + (x.ta ? "_At" : "") + (x.tb ? "_Bt" : "");
+    benchmark::RegisterBenchmark(name.c_str(), BM_SacGemmShape, x, count)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  return 0;
+}
+const int shapes_registered = register_shapes();
 void BM_MdpoAutoGemmRoofline(benchmark::State& state) { run_gemms(state, mdpo_update_gemms()); }
 
 // The argument is the thread count.
