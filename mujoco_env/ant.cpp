@@ -6,7 +6,6 @@
 //           mj_step behind qpos, as in Gym); the 1 is also paid on the terminating step (v4)
 //   healthy: every entry of concat(qpos, qvel) finite and 0.2 <= qpos[2] <= 1.0 (inclusive)
 //   reset: qpos0 + U(+-0.1), then qvel 0.1 N(0, 1)
-#include <algorithm>
 #include <cmath>
 
 #include "mujoco_env/mujoco_base.hpp"
@@ -19,12 +18,13 @@ namespace {
 constexpr double kForwardWeight = 1.0, kHealthyReward = 1.0, kCtrlCostWeight = 0.5;
 constexpr double kContactCostWeight = 5e-4, kContactForceBound = 1.0;
 constexpr double kZMin = 0.2, kZMax = 1.0, kNoise = 0.1;
+constexpr int kObsWithoutContacts = 27, kObsWithContacts = 111;
 
 class Ant final : public MujocoEnv {
  public:
   explicit Ant(bool contact_forces)
       : MujocoEnv({"Ant-v4", "ant.xml", 5, 1000}, embedded_model("ant.xml"),
-                  contact_forces ? 111 : 27),
+                  contact_forces ? kObsWithContacts : kObsWithoutContacts),
         contact_forces_(contact_forces),
         torso_(mj_name2id(model(), mjOBJ_BODY, "torso")) {}
 
@@ -55,12 +55,9 @@ class Ant final : public MujocoEnv {
     r.terms.forward = kForwardWeight * (d->xpos[3 * torso_] - x_before) / dt();
     r.terms.healthy = kHealthyReward;
     r.terms.ctrl_cost = ctrl_cost(action, m->nu, kCtrlCostWeight);
-    if (contact_forces_) {
+    if (contact_forces_) {  // the clipped forces are the observation's tail (observe ran first)
       double s = 0;
-      for (int i = 0; i < 6 * m->nbody; ++i) {
-        const double f = std::clamp(d->cfrc_ext[i], -kContactForceBound, kContactForceBound);
-        s += f * f;
-      }
+      for (auto f = obs().begin() + kObsWithoutContacts; f != obs().end(); ++f) s += *f * *f;
       r.terms.contact_cost = kContactCostWeight * s;
     }
     r.reward = r.terms.sum();

@@ -21,15 +21,10 @@ void check_batch(const Batch<T>& b) {
   }
 }
 
-// 0.5 mean((x - target)^2) with target B x 1 and no gradient through it.
+// sum_j 0.5 mean_i((x_ij - target_i)^2) with target B x 1 and no gradient through it: one
+// critic's J for x B x 1, both twin critics' J_Q1 + J_Q2 at once for x = [Q1 Q2].
 template <class T>
 Var<T> half_mse(Var<T> x, Var<T> target) {
-  return ad::mean(ad::square(x - stop_gradient(target))) * T(0.5);
-}
-
-// The sum over x's columns j of 0.5 mean_i((x_ij - target_i)^2): both critics' J_Q at once.
-template <class T>
-Var<T> half_mse_sum(Var<T> x, Var<T> target) {
   return ad::mean(ad::square(x - stop_gradient(target))) * T(0.5 * static_cast<double>(x.cols()));
 }
 
@@ -66,7 +61,7 @@ Var<T> sac_critic_loss(Tape<T>& t, const Batch<T>& batch, TanhGaussianPolicy<T>&
   // y = r + gamma (1 - d) (min Qtarg(s', a') - alpha log pi(a'|s')): the entropy term inside
   // the mask (SB3 issue #76).
   Var<T> y = t.input(batch.rewards) + gamma * not_done * (q_next - alpha * next.log_prob);
-  return half_mse_sum(q_values(t, c.q1, c.q2, obs, act), y);
+  return half_mse(q_values(t, c.q1, c.q2, obs, act), y);
 }
 
 template <class T>
@@ -138,7 +133,7 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   nn::MLP<T>& tq2 = c.v_target_q2 ? *c.v_target_q2 : c.q2;
   Var<T> min_q = min_pair(q_values(t, tq1, tq2, obs, a, Grad::kFrozen));
   Var<T> y_v = min_q - lambda_ * stop_gradient(q_log(s.log_prob_dims, tsallis_q));
-  return half_mse_sum(q_values(t, c.q1, c.q2, obs, act), y_q) +
+  return half_mse(q_values(t, c.q1, c.q2, obs, act), y_q) +
          half_mse(ad::slice_cols(v_pair, 0, 1), y_v);
 }
 
