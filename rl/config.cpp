@@ -20,6 +20,7 @@ struct Flag {
   std::function<void(TrainConfig&, const std::string&)> set;
   std::function<std::string(const TrainConfig&)> get;
   bool is_switch = false;  // takes no value
+  bool saved = true;       // written into config.json
 };
 
 [[noreturn]] void bad_value(const std::string& flag, const std::string& what,
@@ -130,6 +131,11 @@ const std::vector<Flag>& flags() {
          c.resume = one_of("resume", v, {"true", "false"}) == "true";
        },
        [](const TrainConfig& c) { return std::string(c.resume ? "true" : "false"); }, true},
+      {"pause-at",
+       "stop at this env step with a checkpoint and exit 0 as paused; --resume continues (0: "
+       "never; not saved in config.json)",
+       [](TrainConfig& c, const std::string& v) { c.pause_at = to_int("pause-at", v); },
+       [](const TrainConfig& c) { return std::to_string(c.pause_at); }, false, false},
       MDPO_STR(hidden, "hidden", "hidden layer sizes of every network, comma-separated"),
       MDPO_ENUM(log_std_bound, "log-std-bound", "clamp ([-20, 2], SB3) or tanh ([-5, 2], CleanRL)",
                 "clamp", "tanh"),
@@ -216,6 +222,7 @@ namespace {
 nlohmann::json settings_json(const TrainConfig& c) {
   nlohmann::json j = nlohmann::json::object();
   for (const Flag& f : flags()) {
+    if (!f.saved) continue;
     const std::string v = f.get(c);
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
@@ -288,6 +295,7 @@ void finalize(TrainConfig& c) {
   require(c.checkpoint_freq > 0 && c.log_freq > 0,
           "--checkpoint-freq, --log-freq: must be positive");
   require(c.threads >= 1, "--threads: must be at least 1");
+  require(c.pause_at >= 0, "--pause-at: must not be negative");
   require(c.tsallis_q >= 1 && c.tsallis_q <= 2, "--tsallis-q: must be in [1, 2]");
   parse_hidden(c.hidden);
   if (c.algo == "sac") {

@@ -43,6 +43,9 @@ struct TrainConfig {
   std::int64_t checkpoint_freq = 50'000;
   std::int64_t log_freq = 1000;
   bool resume = false;
+  // Not a setting (never saved, so a resumed run goes on to total_timesteps): stop at this
+  // step with a checkpoint and exit 0 as paused; 0 = never. Staged sweeps use it.
+  std::int64_t pause_at = 0;
   std::string hidden = "256,256";
   std::string log_std_bound = "clamp";  // clamp | tanh
   std::string coef_loss = "log";        // log | direct

@@ -58,7 +58,8 @@ int train(const std::vector<std::string>& args) {
     print_returns(r.last_eval);
   }
   std::printf("outputs in %s (config.json, progress.csv, eval.csv, checkpoint.bin%s)\n",
-              r.run_dir.c_str(), r.interrupted ? "" : ", policy.bin");
+              r.run_dir.c_str(), r.interrupted || r.paused ? "" : ", policy.bin");
+  if (r.paused) std::printf("paused at step %lld\n", static_cast<long long>(r.step));
   return r.interrupted ? 128 + r.signal : 0;  // 130 after SIGINT, 143 after SIGTERM
 }
 

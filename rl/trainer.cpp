@@ -85,7 +85,9 @@ class Trainer {
     auto old_int = std::signal(SIGINT, on_signal);
     auto old_term = std::signal(SIGTERM, on_signal);
     TrainResult result{c_.run_dir, last_eval_, false};
-    while (k_.step < c_.total_timesteps) {
+    const bool pausing = c_.pause_at > 0 && c_.pause_at < c_.total_timesteps;
+    const std::int64_t stop_at = pausing ? c_.pause_at : c_.total_timesteps;
+    while (k_.step < stop_at) {
       env_step();
       if (k_.step > c_.learning_starts) update();
       if (k_.step % c_.log_freq == 0) log_row();
@@ -102,7 +104,13 @@ class Trainer {
     }
     std::signal(SIGINT, old_int);
     std::signal(SIGTERM, old_term);
-    if (!result.interrupted) {
+    result.step = k_.step;
+    if (!result.interrupted && pausing) {
+      checkpoint();
+      log_ << "\npaused at step " << k_.step << " (--pause-at " << c_.pause_at
+           << "); checkpoint written, continue with --resume\n";
+      result.paused = true;
+    } else if (!result.interrupted) {
       checkpoint();
       nn::TensorArchive p;
       nn::save_parameters(p, "", agent_->policy().parameters());

@@ -16,6 +16,8 @@ struct TrainResult {
   std::string run_dir;
   std::vector<double> last_eval;  // the returns of the last evaluation
   bool interrupted = false;       // stopped by SIGINT/SIGTERM after writing a checkpoint
+  bool paused = false;            // stopped at --pause-at after writing a checkpoint
+  std::int64_t step = 0;          // the env step it stopped at
   int signal = 0;                 // which one
 };
 
