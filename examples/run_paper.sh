@@ -1,21 +1,75 @@
 #!/usr/bin/env bash
-# The paper's comparison: SAC, MDPO-Tsallis (lambda = 0.2) and MDPO-Auto on Walker2d-v4,
-# 1M steps, seeds 0-4: 15 runs, JOBS at a time (default: the number of cores), each in
-# runs/paper/<config>__seed<k>. Run it again to resume the runs that did not finish.
+# The paper's experiment (examples/sweeps/paper.json: SAC, MDPO-Tsallis, MDPO-Auto on
+# Walker2d-v4, seeds 0-4, plus the released preset, seeds 0-2; 1M steps), run in the background
+# across sessions, in two stages: every run reaches 300,000 steps before any goes past it.
+#
+#   examples/run_paper.sh start [JOBS]   pin a binary (first time), run the current stage
+#   examples/run_paper.sh stop           SIGTERM: every run checkpoints; start resumes them
+#   examples/run_paper.sh pause|continue SIGSTOP / SIGCONT (around a benchmark)
+#   examples/run_paper.sh status         each run's state and step
+#   examples/run_paper.sh aggregate      figures and tables into examples/results/paper/
+#
+# Everything lives in one fixed folder outside the checkout, PAPER_DIR (default
+# $HOME/mdpo-paper), so the next session on the machine resumes it: src/ (this commit's source,
+# from git archive), build/rl/mdpo (the pinned binary: rebuilding the checkout never changes a
+# running experiment), sweep/ (the runs, checkpoints included), run.log. The runs use nice 19.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-mdpo=${MDPO:-build/rl/mdpo}
-jobs=${JOBS:-$(nproc)}
-[[ -x "$mdpo" ]] || { echo "run_paper.sh: $mdpo not found; build first (scripts/train builds it)" >&2; exit 1; }
-for config in sac mdpo_tsallis mdpo_auto; do
-  for seed in 0 1 2 3 4; do
-    dir=runs/paper/${config}__seed${seed}
-    if [[ -f $dir/policy.bin ]]; then continue; fi   # finished
-    if [[ -f $dir/checkpoint.bin ]]; then
-      echo "$mdpo train --run-dir $dir --resume"
-    else
-      echo "$mdpo train --config examples/paper/$config.json --seed $seed --run-dir $dir"
-    fi
-  done
-done | xargs -P "$jobs" -I{} sh -c '{} > /dev/null 2>&1 || echo "failed: {}" >&2'
-echo "done: runs/paper/*/eval.csv"
+repo=$(cd "$(dirname "$0")/.." && pwd)
+P=${PAPER_DIR:-$HOME/mdpo-paper}
+stage1=300000
+sweep_file=examples/sweeps/paper.json
+
+pin() {
+  [[ -x $P/build/rl/mdpo ]] && return
+  mkdir -p "$P/src"
+  local commit
+  commit=$(git -C "$repo" rev-parse HEAD)
+  git -C "$repo" archive HEAD | tar -x -C "$P/src"
+  echo "$commit" > "$P/src/COMMIT"
+  cmake -S "$P/src" -B "$P/build" -DMDPO_NATIVE=ON -DMDPO_BUILD_TESTS=OFF -DMDPO_BUILD_BENCH=OFF \
+    -DMDPO_GIT_COMMIT="$commit" > "$P/build.log"
+  cmake --build "$P/build" -j"$(nproc)" --target mdpo >> "$P/build.log"
+  echo "run_paper.sh: pinned $P/build/rl/mdpo at commit $commit"
+}
+
+running() { [[ -f $P/pgid ]] && kill -0 -- "-$(cat "$P/pgid")" 2> /dev/null; }
+
+case ${1:-} in
+  start)
+    running && { echo "run_paper.sh: already running (process group $(cat "$P/pgid"))"; exit 0; }
+    pin
+    jobs=${2:-$(nproc)}
+    cd "$P/src"
+    # Stage 1 to 300k, its figures, then stage 2 to the full budget, all in one process group.
+    MDPO=$P/build/rl/mdpo setsid nice -n 19 bash -c "
+      scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs --until $stage1 &&
+      scripts/aggregate '$P/sweep' --until $stage1 --out '$P/figures_300k' \
+        --budgets 100000,200000,300000 &&
+      scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs" >> "$P/run.log" 2>&1 &
+    echo $! > "$P/pgid"  # setsid makes the child a group leader: its pid is the group's id
+    echo "run_paper.sh: running in $P (process group $!, $jobs jobs); log $P/run.log"
+    ;;
+  stop)
+    running || { echo "run_paper.sh: not running"; exit 0; }
+    kill -CONT -- "-$(cat "$P/pgid")"
+    kill -TERM -- "-$(cat "$P/pgid")"
+    for _ in $(seq 120); do running || break; sleep 1; done
+    running && { echo "run_paper.sh: still running after 120 s" >&2; exit 1; }
+    echo "run_paper.sh: stopped; every run checkpointed"
+    ;;
+  pause) running && kill -STOP -- "-$(cat "$P/pgid")" ;;
+  continue) running && kill -CONT -- "-$(cat "$P/pgid")" ;;
+  status) MDPO=$P/build/rl/mdpo "$P/src/scripts/sweep" status "$P/src/$sweep_file" --dir "$P/sweep" ;;
+  aggregate)
+    out=$repo/examples/results/paper
+    mkdir -p "$out/runs"
+    "$repo/scripts/aggregate" "$P/sweep" --until $stage1 --out "$out/300k" \
+      --budgets 100000,200000,300000
+    "$repo/scripts/aggregate" "$P/sweep" --out "$out/1M" --budgets 100000,300000,500000,1000000
+    for run in "$P"/sweep/runs/*/; do  # the small outputs only: never a checkpoint
+      mkdir -p "$out/runs/$(basename "$run")"
+      cp "$run"/{config.json,progress.csv,eval.csv} "$out/runs/$(basename "$run")/"
+    done
+    ;;
+  *) sed -n 2,16p "$0" >&2; exit 2 ;;
+esac

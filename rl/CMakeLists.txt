@@ -10,14 +10,21 @@ mdpo_add_library(rl rl
 )
 target_link_libraries(mdpo_rl PUBLIC mdpo_nn mdpo_env PRIVATE nlohmann_json::nlohmann_json)
 
+# The commit recorded in every run's config.json. A copy of the source that is not a git
+# checkout (a git archive, as a pinned sweep binary is built from) passes it with
+# -DMDPO_GIT_COMMIT=<sha>.
+set(MDPO_GIT_COMMIT "" CACHE STRING "commit to record when the source is not a git checkout")
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  OUTPUT_VARIABLE MDPO_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MDPO_GIT_COMMIT)
-  set(MDPO_GIT_COMMIT unknown)
+  OUTPUT_VARIABLE git_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT git_commit)
+  set(git_commit "${MDPO_GIT_COMMIT}")
+endif()
+if(NOT git_commit)
+  set(git_commit unknown)
 endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
 set_source_files_properties(config.cpp PROPERTIES COMPILE_DEFINITIONS
-  "MDPO_VERSION=\"${PROJECT_VERSION}\";MDPO_GIT_COMMIT=\"${MDPO_GIT_COMMIT}\";MDPO_BUILD_FLAGS=\"${CMAKE_BUILD_TYPE} native=${MDPO_NATIVE} sanitize=${MDPO_SANITIZE} ${CMAKE_CXX_FLAGS_${build_type}}\"")
+  "MDPO_VERSION=\"${PROJECT_VERSION}\";MDPO_GIT_COMMIT=\"${git_commit}\";MDPO_BUILD_FLAGS=\"${CMAKE_BUILD_TYPE} native=${MDPO_NATIVE} sanitize=${MDPO_SANITIZE} ${CMAKE_CXX_FLAGS_${build_type}}\"")
 
 add_executable(mdpo main.cpp)
 target_link_libraries(mdpo PRIVATE mdpo_rl)

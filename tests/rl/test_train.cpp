@@ -136,6 +136,31 @@ TEST_CASE("train: a run stopped after a checkpoint and resumed writes the same C
   }
 }
 
+TEST_CASE("train: a run paused at --pause-at and resumed writes the same CSVs as one never paused") {
+  const std::string whole = temp_dir("pause_whole"), parts = temp_dir("pause_parts");
+  train(small("mdpo-auto", whole, 1500), quiet);
+  TrainConfig first = small("mdpo-auto", parts, 1500);
+  first.pause_at = 1100;  // not a checkpoint step (700): the pause writes one of its own
+  const TrainResult r = train(first, quiet);
+  CHECK(r.paused);
+  CHECK_FALSE(r.interrupted);
+  CHECK(r.step == 1100);
+  CHECK_FALSE(fs::exists(parts + "/policy.bin"));
+  std::ifstream config(parts + "/config.json");
+  const std::string saved((std::istreambuf_iterator<char>(config)), {});
+  CHECK(saved.find("pause-at") == std::string::npos);  // a resume goes on to the end
+  TrainConfig resumed = small("mdpo-auto", parts, 1500);
+  resumed.resume = true;
+  const TrainResult end = train(resumed, quiet);
+  CHECK_FALSE(end.paused);
+  CHECK(end.step == 1500);
+  CHECK(fs::exists(parts + "/policy.bin"));
+  CHECK(csv_without(whole + "/progress.csv", 2) == csv_without(parts + "/progress.csv", 2));
+  CHECK(csv_without(whole + "/eval.csv", 0) == csv_without(parts + "/eval.csv", 0));
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+}
+
 TEST_CASE(
     "train: refuses to overwrite a run, resumes only from a checkpoint, evaluates a saved policy") {
   const std::string dir = temp_dir("guard");

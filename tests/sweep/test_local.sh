@@ -28,10 +28,11 @@ expect_error '{"algorithms": ' "Expecting value"
 
 "$root/scripts/sweep" local "$here/tiny.json" --dir "$d" --jobs 2 > "$work/first.log" 2>&1 &
 runner=$!
-# Stop once runs 0 and 1 finished and a later run has a checkpoint but no status yet.
+# Stop once a run finished and another has a checkpoint but no status yet.
 for _ in $(seq 600); do
-  if [[ -f $d/status/0 && -f $d/status/1 ]] && ls "$d"/runs/mdpo-auto*/checkpoint.bin > /dev/null 2>&1 &&
-     [[ ! -f $d/status/2 || ! -f $d/status/3 ]]; then break; fi
+  statuses=$( (ls "$d/status" 2> /dev/null || true) | wc -l)
+  checkpoints=$( (ls "$d"/runs/*/checkpoint.bin 2> /dev/null || true) | wc -l)
+  if (( statuses >= 1 && checkpoints > statuses )); then break; fi
   sleep 0.05
 done
 kill -TERM "$runner"
@@ -42,7 +43,7 @@ stat -c '%Y %n' "$d"/runs/*/policy.bin > "$work/policies_before" 2>/dev/null || 
 
 "$root/scripts/sweep" local "$here/tiny.json" --dir "$d" --jobs 2 > "$work/second.log" 2>&1
 check_outputs "$d"
-grep -q "runs already finished" "$work/second.log"
+grep -q "runs already done" "$work/second.log"
 while read -r mtime path; do
   [[ $(stat -c '%Y' "$path") == "$mtime" ]] || { echo "FAIL: finished run redone: $path"; exit 1; }
 done < "$work/policies_before"
