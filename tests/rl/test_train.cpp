@@ -136,7 +136,8 @@ TEST_CASE("train: a run stopped after a checkpoint and resumed writes the same C
   }
 }
 
-TEST_CASE("train: a run paused at --pause-at and resumed writes the same CSVs as one never paused") {
+TEST_CASE(
+    "train: a run paused at --pause-at and resumed writes the same CSVs as one never paused") {
   const std::string whole = temp_dir("pause_whole"), parts = temp_dir("pause_parts");
   train(small("mdpo-auto", whole, 1500), quiet);
   TrainConfig first = small("mdpo-auto", parts, 1500);

@@ -35,8 +35,10 @@ for _ in $(seq 600); do
   if (( statuses >= 1 && checkpoints > statuses )); then break; fi
   sleep 0.05
 done
+started=$(ls "$d/runs")
 kill -TERM "$runner"
 wait "$runner" && { echo "FAIL: the stopped sweep reported success"; exit 1; }
+[[ $(ls "$d/runs") == "$started" ]] || { echo "FAIL: runs started after the stop"; exit 1; }
 finished=$(cd "$d" && for i in 0 1 2 3; do [[ $(cat status/$i 2>/dev/null) == 0 ]] && echo $i; done || true)
 [[ -n $finished ]] || { echo "FAIL: no run finished before the stop"; exit 1; }
 stat -c '%Y %n' "$d"/runs/*/policy.bin > "$work/policies_before" 2>/dev/null || true
