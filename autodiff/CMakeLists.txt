@@ -9,10 +9,16 @@ mdpo_add_library(autodiff autodiff
   ops_dist.cpp
   gradcheck.cpp
   threads.cpp
+  gemm.cpp
 )
 # OpenMP runs the threads of ad::set_threads: large products split by columns, linear_pair
 # layers one per thread. One thread by default.
 target_link_libraries(mdpo_autodiff PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+if(MDPO_HAVE_LIBXSMM)
+  target_compile_definitions(mdpo_autodiff PRIVATE MDPO_HAVE_LIBXSMM)
+  target_include_directories(mdpo_autodiff PRIVATE ${MDPO_XSMM_INCLUDE})
+  target_link_libraries(mdpo_autodiff PUBLIC ${MDPO_XSMM_LIB} ${MDPO_XSMM_NOBLAS_LIB} ${CMAKE_DL_LIBS})
+endif()
 # Eigen takes its matrix-product packing buffers from the stack up to this size (bytes), from
 # the heap above it. 1 MiB covers every product at mdpo's sizes; see tensor.hpp.
 target_compile_definitions(mdpo_autodiff PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=1048576)

@@ -137,10 +137,8 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
   auto mul = [solo](auto&& dst, const auto& a, const auto& b, bool add) {
     if (solo) {
       product(dst, a, b, add);
-    } else if (add) {
-      dst.noalias() += a * b;
     } else {
-      dst.noalias() = a * b;
+      product_here(dst, a, b, add);
     }
   };
   auto group = [&](int grp) {
@@ -207,7 +205,7 @@ Var<T> linear_pair(Var<T> x, Var<T> w0, Var<T> b0, Var<T> w1, Var<T> b1, bool re
   for_pair([&](int grp) {
     auto yg = out.middleCols(grp * n, n);
     yg.rowwise() = p[2 * grp + 1]->row(0);
-    yg.noalias() += xv.middleCols(l.x0(grp), k) * *p[2 * grp];
+    product_here(yg, xv.middleCols(l.x0(grp), k), *p[2 * grp], true);
     if (relu) yg = yg.cwiseMax(T(0));
   });
   return y;

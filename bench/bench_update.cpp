@@ -51,6 +51,17 @@ void run_updates(benchmark::State& state, bool sac) {
 
 void BM_SacUpdate(benchmark::State& state) { run_updates(state, true); }
 void BM_MdpoAutoUpdate(benchmark::State& state) { run_updates(state, false); }
+// The same with every product on Eigen (libxsmm off): the baseline of autodiff/gemm.hpp.
+void BM_SacUpdateEigen(benchmark::State& state) {
+  mdpo::ad::set_fast_gemm(false);
+  run_updates(state, true);
+  mdpo::ad::set_fast_gemm(true);
+}
+void BM_MdpoAutoUpdateEigen(benchmark::State& state) {
+  mdpo::ad::set_fast_gemm(false);
+  run_updates(state, false);
+  mdpo::ad::set_fast_gemm(true);
+}
 
 // The products of one SAC update (SB3 order), as (rows, depth, cols) of C = A B, each in the
 // orientation the engine runs it (A^T or B^T where the backward takes a transpose).
@@ -155,6 +166,11 @@ void run_gemms(benchmark::State& state, const std::vector<Gemm>& gemms) {
 }
 
 void BM_SacGemmRoofline(benchmark::State& state) { run_gemms(state, sac_update_gemms()); }
+void BM_SacGemmRooflineEigen(benchmark::State& state) {
+  mdpo::ad::set_fast_gemm(false);
+  run_gemms(state, sac_update_gemms());
+  mdpo::ad::set_fast_gemm(true);
+}
 
 // Each distinct product of one SAC update alone, repeated on the same operands (hot cache), on
 // 1 thread: where the roofline's time goes. The counter `count` is how often the update runs it.
@@ -206,9 +222,12 @@ void BM_MdpoAutoGemmRoofline(benchmark::State& state) { run_gemms(state, mdpo_up
 
 // The argument is the thread count.
 BENCHMARK(BM_SacGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacGemmRooflineEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdpoAutoGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdpoAutoUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MdpoAutoUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

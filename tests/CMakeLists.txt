@@ -15,8 +15,12 @@ add_executable(autodiff_tests
   autodiff/test_tape.cpp
   autodiff/test_gradcheck.cpp
   autodiff/test_float.cpp
+  autodiff/test_gemm.cpp
 )
 target_link_libraries(autodiff_tests PRIVATE mdpo::autodiff doctest::doctest)
+if(MDPO_HAVE_LIBXSMM)
+  target_compile_definitions(autodiff_tests PRIVATE MDPO_TEST_EXPECT_LIBXSMM)
+endif()
 mdpo_discover_tests(autodiff_tests)
 
 add_executable(nn_tests

@@ -1,0 +1,96 @@
+// ad::product on libxsmm's kernels (gemm.hpp) against Eigen's product in double: every
+// orientation the engine uses, column blocks of larger matrices, accumulation, and 1 vs 2
+// threads bit for bit.
+#include <doctest/doctest.h>
+
+#include "autodiff/threads.hpp"
+
+namespace mdpo::ad {
+namespace {
+
+using MatF = Matrix<float>;
+using MatD = Matrix<double>;
+
+struct Case {
+  Index m, k, n;
+  bool ta, tb, add;
+};
+
+// The largest error relative to the largest entry of the exact (double) product.
+double rel_error(const MatF& got, const MatD& want) {
+  return (got.cast<double>() - want).cwiseAbs().maxCoeff() / want.cwiseAbs().maxCoeff();
+}
+
+MatF run(const Case& c, const MatF& a, const MatF& b, const MatF& c0) {
+  MatF out = c0;
+  if (c.ta && c.tb) {
+    product(out, a.transpose(), b.transpose(), c.add);
+  } else if (c.ta) {
+    product(out, a.transpose(), b, c.add);
+  } else if (c.tb) {
+    product(out, a, b.transpose(), c.add);
+  } else {
+    product(out, a, b, c.add);
+  }
+  return out;
+}
+
+TEST_CASE("product: libxsmm's kernels agree with Eigen's in every orientation the engine uses") {
+  const std::vector<Case> cases = {
+      {256, 17, 256, false, false, false}, {256, 256, 256, false, false, true},
+      {17, 256, 256, true, false, true},   {256, 256, 256, true, false, false},
+      {256, 256, 23, false, true, true},   {256, 256, 256, false, true, false},
+      {256, 256, 6, false, false, false},  {256, 6, 256, false, true, true},
+      {256, 256, 1, false, false, false},  {256, 256, 6, true, false, true},
+      {7, 5, 3, false, false, true},       {64, 33, 96, true, true, false}};
+  for (const Case& c : cases) {
+    INFO(c.m, "x", c.k, "x", c.n, c.ta ? " At" : "", c.tb ? " Bt" : "", c.add ? " +=" : "");
+    const MatF a = c.ta ? MatF::Random(c.k, c.m) : MatF::Random(c.m, c.k);
+    const MatF b = c.tb ? MatF::Random(c.n, c.k) : MatF::Random(c.k, c.n);
+    const MatF c0 = MatF::Random(c.m, c.n);
+    const MatD ad = c.ta ? MatD(a.cast<double>().transpose()) : a.cast<double>();
+    const MatD bd = c.tb ? MatD(b.cast<double>().transpose()) : b.cast<double>();
+    const MatD want = (c.add ? MatD(c0.cast<double>()) : MatD(MatD::Zero(c.m, c.n))) + ad * bd;
+    set_threads(1);
+    set_fast_gemm(true);
+    const MatF fast = run(c, a, b, c0);
+    set_fast_gemm(false);
+    const MatF eigen = run(c, a, b, c0);
+    set_fast_gemm(true);
+    // Float sums of k terms of size ~1: a few ulps times sqrt(k) at worst, far below 1e-5.
+    CHECK(rel_error(fast, want) < 1e-5);
+    CHECK(rel_error(eigen, want) < 1e-5);
+    set_threads(2);
+    const MatF two = run(c, a, b, c0);
+    set_threads(1);
+    CHECK((two.array() == fast.array()).all());  // the column split changes no bit
+  }
+}
+
+TEST_CASE("product: a column block of a larger matrix, as linear_pair passes them") {
+  const MatF a = MatF::Random(256, 40), b = MatF::Random(40, 300);
+  MatF out = MatF::Zero(256, 300), want = MatF::Zero(256, 300);
+  set_fast_gemm(true);
+  product(out.middleCols(20, 256), a, b.middleCols(30, 256), false);
+  set_fast_gemm(false);
+  product(want.middleCols(20, 256), a, b.middleCols(30, 256), false);
+  set_fast_gemm(true);
+  CHECK((out.leftCols(20).array() == 0).all());
+  CHECK((out.rightCols(24).array() == 0).all());
+  CHECK(rel_error(out, want.cast<double>()) < 1e-5);
+}
+
+TEST_CASE("product: libxsmm is in use when it was built in") {
+#ifdef MDPO_TEST_EXPECT_LIBXSMM
+  const MatF a = MatF::Random(64, 64), b = MatF::Random(64, 64);
+  MatF c(64, 64);
+  CHECK(
+      detail::fast_gemm(c.data(), 64, a.data(), 64, false, b.data(), 64, false, 64, 64, 64, false));
+  CHECK((c - a * b).cwiseAbs().maxCoeff() < 1e-4f);
+#else
+  CHECK_FALSE(fast_gemm());
+#endif
+}
+
+}  // namespace
+}  // namespace mdpo::ad
