@@ -1,6 +1,7 @@
 // One full gradient step of SAC and of MDPO-Auto at Walker2d sizes (obs 17, action 6, two
 // hidden layers of 256, batch 256, float), replay sampling and noise included, each next to the
-// sum of the raw Eigen GEMMs of its shapes: the roofline this engine can reach.
+// sum of its products alone through ad::product (libxsmm or Eigen, as the update runs them): the
+// roofline this engine can reach; and each with every product on Eigen (the baseline of gemm.hpp).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -5,6 +5,9 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <fstream>
+#include <set>
+#include <string>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -114,6 +117,21 @@ int main(int argc, char** argv) {
   for (int i = 0; i < iterations; ++i) update();
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  // Which BLAS, OpenMP and allocator libraries this process mapped: the ones that ran.
+  std::ifstream maps("/proc/self/maps");
+  std::set<std::string> libs;
+  for (std::string line; std::getline(maps, line);) {
+    const auto slash = line.find('/');
+    if (slash == std::string::npos) continue;
+    const std::string path = line.substr(slash);
+    const std::string base = path.substr(path.rfind('/') + 1);
+    for (const char* k : {"blas", "lapack", "omp", "jemalloc", "dnnl", "mkl"}) {
+      if (base.find(k) != std::string::npos) libs.insert(path);
+    }
+  }
+  std::fprintf(stderr, "loaded:");
+  for (const std::string& l : libs) std::fprintf(stderr, " %s", l.c_str());
+  std::fprintf(stderr, "\n");
   std::printf("ms_per_update=%.3f\n", ms / iterations);
   return 0;
 }

@@ -5,6 +5,7 @@ The critics' gradients are off during the actor loss (their fastest honest form)
 usage: python3 sac_pytorch.py THREADS ITERATIONS   -> prints "ms_per_update=<x>"
 """
 import math
+import os
 import sys
 import time
 
@@ -101,7 +102,17 @@ def main():
     start = time.perf_counter()
     for _ in range(iterations):
         update()
-    print(f"ms_per_update={(time.perf_counter() - start) / iterations * 1e3:.3f}")
+    ms = (time.perf_counter() - start) / iterations * 1e3
+    print("loaded: " + loaded_libraries(), file=sys.stderr)
+    print(f"ms_per_update={ms:.3f}")
+
+
+def loaded_libraries():
+    """The BLAS, OpenMP and allocator libraries this process mapped: which ones ran."""
+    keys = ("blas", "lapack", "omp", "jemalloc", "dnnl", "mkl")
+    with open("/proc/self/maps") as f:
+        paths = {line.split()[-1] for line in f if "/" in line}
+    return " ".join(sorted(p for p in paths if any(k in os.path.basename(p) for k in keys)))
 
 
 if __name__ == "__main__":
