@@ -1,5 +1,6 @@
 #include "rl/config.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -130,7 +131,7 @@ const std::vector<Flag>& flags() {
        [](TrainConfig& c, const std::string& v) {
          c.resume = one_of("resume", v, {"true", "false"}) == "true";
        },
-       [](const TrainConfig& c) { return std::string(c.resume ? "true" : "false"); }, true},
+       [](const TrainConfig& c) { return std::string(c.resume ? "true" : "false"); }, true, false},
       {"pause-at",
        "stop at this env step with a checkpoint and exit 0 as paused; --resume continues (0: "
        "never; not saved in config.json)",
@@ -250,8 +251,15 @@ void apply_config_file(const std::string& path, TrainConfig& c) {
   } catch (const nlohmann::json::exception& e) {
     throw UsageError("--config " + path + ": not valid JSON (" + e.what() + ")");
   }
-  if (j.is_object() && j.contains("settings") && j["settings"].is_object())
-    j = j["settings"];  // a run's config.json
+  if (j.is_object() && j.contains("settings") && j["settings"].is_object()) {  // a run's
+    if (j.contains("resume_changes") && j["resume_changes"].is_array()) {
+      c.resume_changes.clear();
+      for (const auto& x : j["resume_changes"]) {
+        if (x.is_string()) c.resume_changes.push_back(x.get<std::string>());
+      }
+    }
+    j = j["settings"];
+  }
   if (!j.is_object())
     throw UsageError("--config " + path + ": expected a JSON object of flag names to values");
   for (const auto& [key, value] : j.items()) {
@@ -281,6 +289,27 @@ void apply_config_file(const std::string& path, TrainConfig& c) {
   }
 }
 
+void check_resume_changes(const TrainConfig& saved, TrainConfig& now) {
+  static const std::vector<std::string> allowed = {"total-timesteps", "threads", "checkpoint-freq"};
+  std::string refused;
+  for (const Flag& f : flags()) {
+    const std::string name = f.name, was = f.get(saved), is = f.get(now);
+    if (!f.saved || name == "run-dir" || was == is) continue;
+    const std::string change = name + ": " + was + " -> " + is;
+    if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) {
+      now.resume_changes.push_back(change);
+      now.config_changed = true;
+    } else {
+      refused += (refused.empty() ? "" : ", ") + name + " (saved " + (was.empty() ? "none" : was) +
+                 ", given " + (is.empty() ? "none" : is) + ")";
+    }
+  }
+  if (!refused.empty()) {
+    throw UsageError("--resume: these flags differ from the run's config.json: " + refused +
+                     "; only total-timesteps, threads and checkpoint-freq may change on resume");
+  }
+}
+
 void finalize(TrainConfig& c) {
   require(c.total_timesteps > 0, "--total-timesteps: must be positive");
   require(c.learning_starts >= 0, "--learning-starts: must not be negative");
@@ -294,7 +323,12 @@ void finalize(TrainConfig& c) {
   require(c.eval_freq > 0 && c.eval_episodes > 0, "--eval-freq, --eval-episodes: must be positive");
   require(c.checkpoint_freq > 0 && c.log_freq > 0,
           "--checkpoint-freq, --log-freq: must be positive");
-  require(c.threads >= 1, "--threads: must be at least 1");
+  require(c.threads >= 1 && c.threads <= 1024, "--threads: must be in [1, 1024]");
+  // Counts that end up in an int (episodes, m) or in an allocation: ranges a run can have.
+  require(c.eval_episodes <= 1'000'000, "--eval-episodes: must be at most 1000000");
+  require(c.old_policy_interval <= 2'000'000'000,
+          "--old-policy-interval: must be at most 2000000000");
+  require(c.batch_size <= c.buffer_size, "--batch-size: must not exceed --buffer-size");
   require(c.pause_at >= 0, "--pause-at: must not be negative");
   require(c.tsallis_q >= 1 && c.tsallis_q <= 2, "--tsallis-q: must be in [1, 2]");
   parse_hidden(c.hidden);
@@ -356,6 +390,7 @@ std::string config_json(const TrainConfig& c) {
                     {"timeout_terminal", c.timeout_terminal},
                     {"old_term_scale", agent_config(c, 1, 1).old_term_scale},
                     {"q_log_q", agent_config(c, 1, 1).tsallis_q}};
+  if (!c.resume_changes.empty()) j["resume_changes"] = c.resume_changes;
   j["mdpo"] = {
       {"version", MDPO_VERSION}, {"git_commit", MDPO_GIT_COMMIT}, {"build", MDPO_BUILD_FLAGS}};
   return j.dump(2) + "\n";

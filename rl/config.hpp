@@ -53,6 +53,9 @@ struct TrainConfig {
   bool deterministic_exploration = false;
   bool timeout_terminal = false;
   double old_term_scale = -1;  // < 0: equal to the q of the q-logarithm
+  // Settings changed when the run was resumed ("key: old -> new"), kept in config.json.
+  std::vector<std::string> resume_changes;
+  bool config_changed = false;  // this resume changed a setting: config.json is rewritten
 };
 
 // Parses `mdpo train` arguments (after "train"): --flag value or --flag=value; --config FILE
@@ -64,6 +67,12 @@ std::string train_help();
 void apply_config_file(const std::string& path, TrainConfig& c);
 // Every effective setting as JSON.
 std::string config_json(const TrainConfig& c);
+
+// For --resume: the settings of the run (saved) against those with the flags given now. Only
+// total-timesteps, threads and checkpoint-freq may change (they change neither the run's
+// training nor its CSVs); any other difference is a UsageError naming each key with both values.
+// Records the allowed changes in now.resume_changes.
+void check_resume_changes(const TrainConfig& saved, TrainConfig& now);
 
 // Checks ranges and applies the preset; throws UsageError.
 void finalize(TrainConfig& c);

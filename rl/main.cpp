@@ -1,7 +1,9 @@
 // The mdpo command: `mdpo train [flags]`, `mdpo eval RUN_DIR|FILE [--episodes K] [--seed S]`.
 // Bad input prints one line and exits with status 2; a stopped run exits 130 (SIGINT) or 143.
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <iostream>
 #include <string>
@@ -45,9 +47,12 @@ int train(const std::vector<std::string>& args) {
   mdpo::rl::TrainConfig c = mdpo::rl::parse_train_args(args);
   if (c.resume) {
     if (c.run_dir.empty()) throw UsageError("--resume: needs --run-dir");
-    std::vector<std::string> with_saved = {"--config", c.run_dir + "/config.json"};
+    const std::vector<std::string> saved_only = {"--config", c.run_dir + "/config.json"};
+    std::vector<std::string> with_saved = saved_only;
     with_saved.insert(with_saved.end(), args.begin(), args.end());
+    const mdpo::rl::TrainConfig saved = mdpo::rl::parse_train_args(saved_only);
     c = mdpo::rl::parse_train_args(with_saved);  // the run's settings, then the flags given now
+    mdpo::rl::check_resume_changes(saved, c);
   }
   if (c.run_dir.empty()) c.run_dir = default_run_dir(c);
   mdpo::rl::finalize(c);
@@ -66,19 +71,23 @@ int train(const std::vector<std::string>& args) {
 int eval(const std::vector<std::string>& args) {
   if (args.empty() || args[0].rfind("--", 0) == 0)
     throw UsageError("mdpo eval: needs RUN_DIR or a policy file");
-  long long episodes = 10, seed = 12345;
+  unsigned long long episodes = 10, seed = 12345;
   for (std::size_t i = 1; i < args.size(); ++i) {
     if (i + 1 >= args.size()) throw UsageError(args[i] + ": missing value");
+    const std::string& s = args[i + 1];
     char* end = nullptr;
-    const long long v = std::strtoll(args[i + 1].c_str(), &end, 10);
-    if (*end || args[i + 1].empty() || v < 0)
-      throw UsageError(args[i] + ": expected a non-negative integer, got '" + args[i + 1] + "'");
-    if (args[i] == "--episodes" && v > 0)
+    errno = 0;
+    const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+    if (*end || s.empty() || s[0] == '-' || errno)
+      throw UsageError(args[i] + ": expected a non-negative integer, got '" + s + "'");
+    if (args[i] == "--episodes") {
+      if (v < 1 || v > 1'000'000) throw UsageError("--episodes: must be in [1, 1000000]");
       episodes = v;
-    else if (args[i] == "--seed")
-      seed = v;
-    else
+    } else if (args[i] == "--seed") {
+      seed = v;  // any 64-bit value
+    } else {
       throw UsageError("mdpo eval: unknown flag " + args[i]);
+    }
     ++i;
   }
   print_returns(mdpo::rl::evaluate_saved_policy(args[0], static_cast<int>(episodes),

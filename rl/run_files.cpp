@@ -40,6 +40,15 @@ void RunFiles::start(const std::string& config_json, const std::string& coef, in
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot create " + dir_ + ": " + ec.message());
+  write_headers(config_json, coef, eval_episodes);
+}
+
+void RunFiles::restart(const std::string& config_json, const std::string& coef, int eval_episodes) {
+  write_headers(config_json, coef, eval_episodes);
+}
+
+void RunFiles::write_headers(const std::string& config_json, const std::string& coef,
+                             int eval_episodes) {
   nn::write_file_atomic(path("config.json"), config_json);
   nn::write_file_atomic(
       path("progress.csv"),
@@ -91,22 +100,33 @@ void RunFiles::save_checkpoint(nn::TensorArchive& a) {
   a.save(path("checkpoint.bin"));
 }
 
-nn::TensorArchive RunFiles::load_checkpoint() {
-  if (!fs::exists(path("checkpoint.bin"))) {
+bool RunFiles::has_checkpoint() const { return fs::exists(path("checkpoint.bin")); }
+
+namespace {
+constexpr std::pair<const char*, const char*> kCsvLengths[] = {
+    {"progress.csv", "files.progress_bytes"}, {"eval.csv", "files.eval_bytes"}};
+}  // namespace
+
+nn::TensorArchive RunFiles::load_checkpoint() const {
+  if (!has_checkpoint()) {
     throw UsageError("--resume: " + dir_ + " has no checkpoint.bin to continue from");
   }
   nn::TensorArchive a = nn::TensorArchive::load(path("checkpoint.bin"));
-  // Rows written after the checkpoint are written again by the resumed run.
-  for (auto [file, key] :
-       {std::pair<const char*, const char*>{"progress.csv", "files.progress_bytes"},
-        {"eval.csv", "files.eval_bytes"}}) {
-    const auto bytes = static_cast<std::uintmax_t>(a.get_int(key));
-    if (!fs::exists(path(file)) || fs::file_size(path(file)) < bytes) {
+  for (auto [file, key] : kCsvLengths) {
+    const std::int64_t bytes = a.get_int(key);
+    if (bytes < 0) throw nn::FormatError(path("checkpoint.bin") + ": " + key + " is negative");
+    if (!fs::exists(path(file)) || fs::file_size(path(file)) < static_cast<std::uintmax_t>(bytes)) {
       throw nn::FormatError(path(file) + ": shorter than when the checkpoint was written");
     }
-    fs::resize_file(path(file), bytes);
   }
   return a;
+}
+
+void RunFiles::cut_to_checkpoint(const nn::TensorArchive& a) {
+  // Rows written after the checkpoint are written again by the resumed run.
+  for (auto [file, key] : kCsvLengths) {
+    fs::resize_file(path(file), static_cast<std::uintmax_t>(a.get_int(key)));
+  }
 }
 
 void RunFiles::save_policy(const nn::TensorArchive& a) { a.save(path("policy.bin")); }

@@ -31,13 +31,21 @@ class RunFiles {
   void append_eval(std::int64_t step, const std::vector<double>& returns);
 
   void save_checkpoint(nn::TensorArchive& archive);  // adds the CSV lengths
-  nn::TensorArchive load_checkpoint();               // and cuts the CSVs back to them
+  bool has_checkpoint() const;
+  // Reads the checkpoint and checks that the CSVs are at least as long as it recorded; changes
+  // nothing. cut_to_checkpoint then cuts them back to those lengths: call it only once the whole
+  // checkpoint has loaded, so that a failed resume leaves every file as it was.
+  nn::TensorArchive load_checkpoint() const;
+  void cut_to_checkpoint(const nn::TensorArchive& archive);
+  // A run stopped before its first checkpoint starts again: fresh CSV headers, a new config.json.
+  void restart(const std::string& config_json, const std::string& coef_name, int eval_episodes);
   void save_policy(const nn::TensorArchive& archive);
 
   std::string path(const std::string& file) const { return dir_ + "/" + file; }
 
  private:
   void append(const std::string& file, const std::string& line);
+  void write_headers(const std::string& config_json, const std::string& coef, int eval_episodes);
   std::string dir_;
 };
 

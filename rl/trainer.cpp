@@ -74,7 +74,14 @@ class Trainer {
 
   TrainResult run() {
     ad::set_threads(static_cast<int>(c_.threads));
-    if (c_.resume) {
+    if (c_.resume && !files_.has_checkpoint() && fs::exists(files_.path("config.json")) &&
+        !fs::exists(files_.path("policy.bin"))) {
+      // Stopped before its first checkpoint: nothing of it can be kept, and the same seed gives
+      // the same run, so it starts again from step 0 with the settings it was started with.
+      log_ << "no checkpoint in " << c_.run_dir << " yet: starting the run again from step 0\n";
+      files_.restart(config_json(c_), agent_->coef_name(), static_cast<int>(c_.eval_episodes));
+      obs_ = env_->reset(c_.seed);
+    } else if (c_.resume) {
       resume();
     } else {
       files_.start(config_json(c_), agent_->coef_name(), static_cast<int>(c_.eval_episodes));
@@ -312,6 +319,8 @@ class Trainer {
     Matrix<double> time(1, 1);
     a.get("time_s", time);
     elapsed_before_ = time(0);
+    files_.cut_to_checkpoint(a);  // everything loaded: only now are the files touched
+    if (c_.config_changed) nn::write_file_atomic(files_.path("config.json"), config_json(c_));
     log_ << "resuming " << c_.run_dir << " at step " << k_.step << "\n";
   }
 

@@ -25,6 +25,25 @@ expect 2 "mdpo: unknown environment 'Foo-v1' (known: Walker2d-v4, Hopper-v4, Hal
 expect 2 "mdpo: --resume: needs --run-dir" train --resume
 expect 1 "mdpo: /nonexistent/policy.bin: cannot open: No such file or directory" eval /nonexistent/policy.bin
 expect 2 "mdpo: --episodes: expected a non-negative integer, got 'x'" eval /tmp --episodes x
+expect 2 "mdpo: --episodes: must be in [1, 1000000]" eval /tmp --episodes 1000000000000
+expect 2 "mdpo: --seed: expected a non-negative integer, got '99999999999999999999'" eval /tmp --seed 99999999999999999999
+expect 2 "mdpo: --eval-episodes: must be at most 1000000" train --eval-episodes 4294967297 --run-dir /tmp/mdpo_cli_unused
+expect 2 "mdpo: --batch-size: must not exceed --buffer-size" train --buffer-size 100 --run-dir /tmp/mdpo_cli_unused
+
+# Resuming with other settings: refused, each differing key named with both values; the allowed
+# ones are recorded in config.json.
+run=$(mktemp -d)/run
+"$mdpo" train --algo sac --env InvertedPendulum-v4 --total-timesteps 300 --learning-starts 100 \
+  --eval-freq 300 --eval-episodes 1 --hidden 16,16 --batch-size 32 --seed 11 --run-dir "$run" > /dev/null 2>&1
+before=$(cat "$run/progress.csv" "$run/eval.csv" | md5sum)
+expect 2 "mdpo: --resume: these flags differ from the run's config.json: seed (saved 11, given 99), gamma (saved 0.99, given 0.5); only total-timesteps, threads and checkpoint-freq may change on resume" \
+  train --run-dir "$run" --resume --gamma 0.5 --seed 99
+[[ $(cat "$run/progress.csv" "$run/eval.csv" | md5sum) == "$before" ]] || { echo "a refused resume changed the CSVs"; fail=1; }
+"$mdpo" train --run-dir "$run" --resume --total-timesteps 400 > /dev/null 2>&1 || { echo "raising --total-timesteps on resume failed"; fail=1; }
+grep -q '"total-timesteps: 300 -> 400"' "$run/config.json" || { echo "config.json does not record the change"; fail=1; }
+grep -q '"total-timesteps": 400' "$run/config.json" || { echo "config.json keeps the old budget"; fail=1; }
+rm -rf "$(dirname "$run")"
+
 "$mdpo" train --help | grep -q -- "--old-policy-interval V" || { echo "train --help lacks a flag"; fail=1; }
 [[ $fail -eq 0 ]] && echo "mdpo CLI: every bad input gave its one-line error"
 exit $fail

@@ -99,7 +99,7 @@ TEST_CASE("config: every bad flag or value is one clear line") {
         "--lambda: expected auto:<positive number>, got 'auto:-1'");
   CHECK(error_of({"--tsallis-q", "3"}) == "--tsallis-q: must be in [1, 2]");
   CHECK(error_of({"--hidden", "256,,x"}) == "--hidden: expected an integer, got ''");
-  CHECK(error_of({"--threads", "0"}) == "--threads: must be at least 1");
+  CHECK(error_of({"--threads", "0"}) == "--threads: must be in [1, 1024]");
   CHECK(error_of({"--resume=maybe"}) == "--resume: expected one of true, false, got 'maybe'");
 }
 

@@ -32,6 +32,18 @@ interrupt() {
   "$mdpo" train --run-dir "$dir" --resume > "$dir.resume.log" 2>&1
 }
 
+# Killed before its first checkpoint: the resume starts it again from step 0, with the same
+# outcome. (checkpoint-freq changes neither the run nor its CSVs.)
+early=$work/early
+"$mdpo" train "${args[@]}" --checkpoint-freq 100000 --run-dir "$early" > "$early.log" 2>&1 &
+pid=$!
+for _ in $(seq 600); do [[ $(wc -l < "$early/progress.csv" 2> /dev/null || echo 0) -ge 3 ]] && break; sleep 0.02; done
+kill -KILL $pid; wait $pid || true
+[[ ! -f $early/checkpoint.bin ]] || { echo "the run wrote a checkpoint before the kill"; exit 1; }
+"$mdpo" train --run-dir "$early" --resume > "$early.resume.log" 2>&1
+grep -q "starting the run again from step 0" "$early.resume.log" || { echo "no restart: $(cat "$early.resume.log")"; exit 1; }
+diff <(strip "$work/whole") <(strip "$early") > /dev/null || { echo "the restarted run differs"; exit 1; }
+
 for signal in KILL INT TERM; do
   interrupt "$work/$signal" $signal
   if ! diff <(strip "$work/whole") <(strip "$work/$signal") > "$work/$signal.diff"; then

@@ -175,7 +175,32 @@ TEST_CASE(
   fs::remove(dir + "/checkpoint.bin");
   TrainConfig c = small("sac", dir, 800);
   c.resume = true;
+  // A finished run whose checkpoint is gone is not started again over its policy.
   CHECK_THROWS_WITH_AS(train(c, quiet), doctest::Contains("has no checkpoint.bin"), UsageError);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  CHECK_THROWS_WITH_AS(train(c, quiet), doctest::Contains("has no checkpoint.bin"), UsageError);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("train: a resume that fails to load leaves the run's files as they were") {
+  const std::string dir = temp_dir("failed_resume");
+  train(small("sac", dir, 900), quiet);
+  std::ofstream(dir + "/progress.csv", std::ios::app) << "a row after the checkpoint\n";
+  const auto progress = fs::file_size(dir + "/progress.csv");
+  const auto eval = fs::file_size(dir + "/eval.csv");
+  for (const char* hidden : {"16,16", "32,32,32"}) {
+    TrainConfig c = small("sac", dir, 1500);
+    c.hidden = hidden;  // networks of other shapes than the checkpoint's
+    c.resume = true;
+    CHECK_THROWS(train(c, quiet));
+    CHECK(fs::file_size(dir + "/progress.csv") == progress);
+    CHECK(fs::file_size(dir + "/eval.csv") == eval);
+  }
+  TrainConfig other = small("mdpo-auto", dir, 1500);  // another algorithm
+  other.resume = true;
+  CHECK_THROWS(train(other, quiet));
+  CHECK(fs::file_size(dir + "/progress.csv") == progress);
   fs::remove_all(dir);
 }
 
