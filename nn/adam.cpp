@@ -43,9 +43,14 @@ void Adam<T>::save(TensorArchive& archive, const std::string& prefix) const {
 template <class T>
 void Adam<T>::load(const TensorArchive& archive, const std::string& prefix) {
   const std::int64_t t = archive.get_int(prefix + ".step");
+  if (t < 0) throw FormatError(prefix + ".step: negative (" + std::to_string(t) + ")");
   for (std::size_t i = 0; i < params_.size(); ++i) {
-    archive.check<T>(prefix + ".m." + params_[i].name, m_[i].rows(), m_[i].cols());
-    archive.check<T>(prefix + ".v." + params_[i].name, v_[i].rows(), v_[i].cols());
+    const std::string v = prefix + ".v." + params_[i].name;
+    archive.check_finite<T>(prefix + ".m." + params_[i].name, m_[i].rows(), m_[i].cols());
+    archive.check_finite<T>(v, v_[i].rows(), v_[i].cols());
+    Matrix<T> second(v_[i].rows(), v_[i].cols());
+    archive.get(v, second);
+    if ((second.array() < T(0)).any()) throw FormatError(v + ": a second moment is negative");
   }
   for (std::size_t i = 0; i < params_.size(); ++i) {
     archive.get(prefix + ".m." + params_[i].name, m_[i]);

@@ -263,7 +263,7 @@ template <class T>
 void load_parameters(const TensorArchive& archive, const std::string& prefix,
                      const ParameterSet<T>& set) {
   for (const Param<T>* p : set)
-    archive.check<T>(prefix + p->name, p->value.rows(), p->value.cols());
+    archive.check_finite<T>(prefix + p->name, p->value.rows(), p->value.cols());
   for (Param<T>* p : set) archive.get(prefix + p->name, p->value);
 }
 
@@ -296,6 +296,16 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
 
 template void TensorArchive::put(const std::string&, const Matrix<float>&);
 template void TensorArchive::put(const std::string&, const Matrix<double>&);
+template <class T>
+void TensorArchive::check_finite(const std::string& name, Index rows, Index cols) const {
+  check<T>(name, rows, cols);
+  Matrix<T> m(rows, cols);
+  get(name, m);
+  if (!m.allFinite()) fail("tensor '" + name + "' holds NaN or infinity");
+}
+
+template void TensorArchive::check_finite<float>(const std::string&, Index, Index) const;
+template void TensorArchive::check_finite<double>(const std::string&, Index, Index) const;
 template void TensorArchive::check<float>(const std::string&, Index, Index) const;
 template void TensorArchive::check<double>(const std::string&, Index, Index) const;
 template void TensorArchive::get(const std::string&, Matrix<float>&) const;

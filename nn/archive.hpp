@@ -39,6 +39,9 @@ class TensorArchive {
   // Throws FormatError unless `name` is a T tensor of shape rows x cols.
   template <class T>
   void check(const std::string& name, Index rows, Index cols) const;
+  // check(), and FormatError if an entry is NaN or infinite: what a network or optimizer can hold.
+  template <class T>
+  void check_finite(const std::string& name, Index rows, Index cols) const;
   // Copies into `out`, which must already have the stored shape.
   template <class T>
   void get(const std::string& name, Matrix<T>& out) const;

@@ -75,6 +75,17 @@ void ReplayBuffer::load(const nn::TensorArchive& a, const std::string& p) {
   a.get(p + ".rewards", r);
   a.get(p + ".terminated", term);
   a.get(p + ".truncated", trunc);
+  if (size < capacity() && next != size) {
+    throw nn::FormatError("replay buffer: next slot " + std::to_string(next) + " of a buffer " +
+                          "holding " + std::to_string(size) + " transitions (it must be equal)");
+  }
+  if (!obs.allFinite() || !next_obs.allFinite() || !act.allFinite() || !r.allFinite()) {
+    throw nn::FormatError("replay buffer: a stored transition holds NaN or infinity");
+  }
+  auto flags = [](const Matrix<float>& f) { return (f.array() == 0 || f.array() == 1).all(); };
+  if (!flags(term) || !flags(trunc)) {
+    throw nn::FormatError("replay buffer: terminated/truncated flags other than 0 and 1");
+  }
   obs_.topRows(size) = obs;
   next_obs_.topRows(size) = next_obs;
   actions_.topRows(size) = act;

@@ -74,6 +74,7 @@ class Trainer {
 
   TrainResult run() {
     ad::set_threads(static_cast<int>(c_.threads));
+    remove_stale_temporaries();
     if (c_.resume && !files_.has_checkpoint() && fs::exists(files_.path("config.json")) &&
         !fs::exists(files_.path("policy.bin"))) {
       // Stopped before its first checkpoint: nothing of it can be kept, and the same seed gives
@@ -109,8 +110,6 @@ class Trainer {
         break;
       }
     }
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
     result.step = k_.step;
     if (!result.interrupted && pausing) {
       checkpoint();
@@ -124,11 +123,23 @@ class Trainer {
       put_policy_meta(p, c_, env_->obs_dim(), env_->act_dim());
       files_.save_policy(p);
     }
+    // Restored only now: a signal during the final writes lets them finish (they are atomic).
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
     result.last_eval = last_eval_;
     return result;
   }
 
  private:
+  // A kill inside an atomic write leaves its temporary file (name.tmp.<pid>) behind.
+  void remove_stale_temporaries() {
+    std::error_code ec;
+    if (!fs::is_directory(c_.run_dir, ec)) return;
+    for (const auto& e : fs::directory_iterator(c_.run_dir, ec)) {
+      if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
+    }
+  }
+
   void env_step() {
     if (k_.step < c_.learning_starts) {
       for (Index i = 0; i < action_.cols(); ++i)
@@ -310,8 +321,10 @@ class Trainer {
     k_.win_length_sum = f(2);
     k_.win_last_return = f(3);
     k_.win_metrics = {f(4), f(5), f(6), f(7), f(8)};
+    check_counters();
     Matrix<double> o(1, env_->obs_dim());
     a.get("obs", o);
+    if (!o.allFinite()) throw nn::FormatError("checkpoint: the observation holds NaN or infinity");
     obs_.assign(o.data(), o.data() + o.size());
     Matrix<double> last(1, k_.evals > 0 ? c_.eval_episodes : 0);
     a.get("last_eval", last);
@@ -322,6 +335,25 @@ class Trainer {
     files_.cut_to_checkpoint(a);  // everything loaded: only now are the files touched
     if (c_.config_changed) nn::write_file_atomic(files_.path("config.json"), config_json(c_));
     log_ << "resuming " << c_.run_dir << " at step " << k_.step << "\n";
+  }
+
+  // A checksum proves a file intact, not sensible: counters out of range are refused (one set
+  // to INT64_MIN ran practically forever).
+  void check_counters() const {
+    const std::int64_t total = c_.total_timesteps;
+    auto in = [](std::int64_t v, std::int64_t lo, std::int64_t hi) { return lo <= v && v <= hi; };
+    const Counters& k = k_;
+    const bool ok = in(k.step, 0, total) && in(k.episodes, 0, k.step) && in(k.updates, 0, k.step) &&
+                    in(k.evals, 0, k.step / c_.eval_freq + 1) && in(k.episode_length, 0, k.step) &&
+                    in(k.win_episodes, 0, k.episodes) && in(k.win_updates, 0, k.updates) &&
+                    std::isfinite(k.episode_return) && std::isfinite(k.win_return_sum) &&
+                    std::isfinite(k.win_length_sum);
+    if (!ok) {
+      throw nn::FormatError(files_.path("checkpoint.bin") + ": counters out of range (step " +
+                            std::to_string(k.step) + " of " + std::to_string(total) +
+                            ", episodes " + std::to_string(k.episodes) + ", updates " +
+                            std::to_string(k.updates) + ")");
+    }
   }
 
   TrainConfig c_;

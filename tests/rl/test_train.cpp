@@ -1,11 +1,15 @@
 // End to end: determinism of whole runs, exact resume, and that SAC and MDPO-Auto learn.
 #include <doctest/doctest.h>
 
+#include <climits>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "mujoco_env/env.hpp"
+#include "nn/archive.hpp"
 #include "rl/trainer.hpp"
 
 namespace mdpo::rl {
@@ -150,12 +154,14 @@ TEST_CASE(
   std::ifstream config(parts + "/config.json");
   const std::string saved((std::istreambuf_iterator<char>(config)), {});
   CHECK(saved.find("pause-at") == std::string::npos);  // a resume goes on to the end
+  std::ofstream(parts + "/checkpoint.bin.tmp.99999") << "left by a kill inside a write";
   TrainConfig resumed = small("mdpo-auto", parts, 1500);
   resumed.resume = true;
   const TrainResult end = train(resumed, quiet);
   CHECK_FALSE(end.paused);
   CHECK(end.step == 1500);
   CHECK(fs::exists(parts + "/policy.bin"));
+  CHECK_FALSE(fs::exists(parts + "/checkpoint.bin.tmp.99999"));
   CHECK(csv_without(whole + "/progress.csv", 2) == csv_without(parts + "/progress.csv", 2));
   CHECK(csv_without(whole + "/eval.csv", 0) == csv_without(parts + "/eval.csv", 0));
   fs::remove_all(whole);
@@ -201,6 +207,48 @@ TEST_CASE("train: a resume that fails to load leaves the run's files as they wer
   other.resume = true;
   CHECK_THROWS(train(other, quiet));
   CHECK(fs::file_size(dir + "/progress.csv") == progress);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("train: a checkpoint with a valid checksum but impossible contents is refused") {
+  const std::string dir = temp_dir("crafted");
+  train(small("sac", dir, 900), quiet);
+  const std::string path = dir + "/checkpoint.bin";
+  const nn::TensorArchive good = nn::TensorArchive::load(path);
+  const auto progress = fs::file_size(dir + "/progress.csv");
+  auto refused = [&](const std::function<void(nn::TensorArchive&)>& edit, const char* message) {
+    nn::TensorArchive a = good;
+    edit(a);
+    a.save(path);  // a fresh, valid checksum
+    TrainConfig c = small("sac", dir, 1500);
+    c.resume = true;
+    CHECK_THROWS_WITH(train(c, quiet), doctest::Contains(message));
+    CHECK(fs::file_size(dir + "/progress.csv") == progress);
+  };
+  refused([](nn::TensorArchive& a) { a.put_int("counters.step", INT64_MIN); },
+          "counters out of range");
+  refused([](nn::TensorArchive& a) { a.put_int("counters.step", 5000); }, "counters out of range");
+  refused([](nn::TensorArchive& a) { a.put_int("counters.episodes", -1); },
+          "counters out of range");
+  refused(
+      [](nn::TensorArchive& a) {
+        std::string name;  // the first layer weight in the file
+        for (const std::string& n : a.names()) {
+          if (name.empty() && n.size() > 7 && n.substr(n.size() - 7) == ".weight") name = n;
+        }
+        REQUIRE(!name.empty());
+        const auto [r, c] = a.shape(name);
+        Matrix<float> w(r, c);
+        a.get(name, w);
+        w(0, 0) = NAN;
+        a.put(name, w);
+      },
+      "holds NaN or infinity");
+  refused([](nn::TensorArchive& a) { a.put_int("replay.next", 3); }, "replay buffer");
+  good.save(path);
+  TrainConfig c = small("sac", dir, 1500);
+  c.resume = true;
+  train(c, quiet);  // the untouched checkpoint still resumes
   fs::remove_all(dir);
 }
 
