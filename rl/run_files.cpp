@@ -12,8 +12,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// NaN and infinities are written as nan, inf and -inf, so that they can be found; an empty cell
+// means "nothing to report" (no update or no episode in the window).
 std::string num(double v) {
-  if (std::isnan(v)) return "";
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", v);
   return buf;
@@ -74,11 +77,12 @@ void RunFiles::append_progress(const ProgressRow& r) {
   auto per_update = [&](double sum) { return r.updates ? num(sum / u) : std::string(); };
   std::ostringstream s;
   s << r.step << ',' << r.episodes << ',' << (r.win_episodes ? num(r.win_return_sum / e) : "")
-    << ',' << num(r.win_last_return) << ',' << (r.win_episodes ? num(r.win_length_sum / e) : "")
-    << ',' << r.updates << ',' << per_update(r.metrics.actor_loss) << ','
-    << per_update(r.metrics.critic_loss) << ',' << per_update(r.metrics.coef) << ','
-    << per_update(r.metrics.coef_loss) << ',' << per_update(r.metrics.entropy) << ','
-    << num(r.steps_per_second) << ',' << num(r.time_s) << '\n';
+    << ',' << (std::isnan(r.win_last_return) ? "" : num(r.win_last_return)) << ','
+    << (r.win_episodes ? num(r.win_length_sum / e) : "") << ',' << r.updates << ','
+    << per_update(r.metrics.actor_loss) << ',' << per_update(r.metrics.critic_loss) << ','
+    << per_update(r.metrics.coef) << ',' << per_update(r.metrics.coef_loss) << ','
+    << per_update(r.metrics.entropy) << ',' << num(r.steps_per_second) << ',' << num(r.time_s)
+    << '\n';
   append("progress.csv", s.str());
 }
 

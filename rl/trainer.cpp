@@ -175,6 +175,7 @@ class Trainer {
     noise_.fill_normal(eps_);
     noise_.fill_normal(eps_next_);
     const UpdateMetrics m = agent_->update(batch_, eps_, eps_next_);
+    stop_if_not_finite(m);
     ++k_.updates;
     ++k_.win_updates;
     UpdateMetrics& s = k_.win_metrics;
@@ -183,6 +184,21 @@ class Trainer {
     s.coef += m.coef;
     s.coef_loss += m.coef_loss;
     s.entropy += m.entropy;
+  }
+
+  // A NaN or infinity in a loss or coefficient would spread into every network within a step:
+  // the run stops at once, naming the step and the quantity, its last checkpoint left intact.
+  void stop_if_not_finite(const UpdateMetrics& m) const {
+    for (auto [name, v] : {std::pair<const char*, double>{"actor loss", m.actor_loss},
+                           {"critic loss", m.critic_loss},
+                           {agent_->coef_name(), m.coef},
+                           {"coefficient loss", m.coef_loss}}) {
+      if (!std::isfinite(v)) {
+        throw std::runtime_error("step " + std::to_string(k_.step) + ": the " + name + " is " +
+                                 (std::isnan(v) ? "nan" : "infinite") +
+                                 "; stopped (the last checkpoint is intact)");
+      }
+    }
   }
 
   double elapsed() const {

@@ -252,6 +252,18 @@ TEST_CASE("train: a checkpoint with a valid checksum but impossible contents is 
   fs::remove_all(dir);
 }
 
+TEST_CASE("train: a loss that turns NaN or infinite stops the run at once, naming the step") {
+  const std::string dir = temp_dir("diverge");
+  TrainConfig c = small("sac", dir, 1500);
+  c.q_lr = 1e30;  // the critics blow up within a few updates
+  CHECK_THROWS_WITH(train(c, quiet),
+                    doctest::Contains("; stopped (the last checkpoint is intact)"));
+  std::ifstream in(dir + "/progress.csv");
+  const std::string csv((std::istreambuf_iterator<char>(in)), {});
+  CHECK(csv.find(",nan,") == std::string::npos);  // it stopped before writing one
+  fs::remove_all(dir);
+}
+
 // The best evaluation return of a 20,000-step InvertedPendulum-v4 run with default networks.
 double best_eval(const std::string& algo) {
   const std::string dir = temp_dir("learn_" + algo);
