@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -189,6 +190,7 @@ TrainConfig parse_train_args(const std::vector<std::string>& args) {
   TrainConfig c;
   std::vector<std::pair<std::string, std::string>> given;
   std::string config_file;
+  bool config_given = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a.rfind("--", 0) != 0)
@@ -207,13 +209,15 @@ TrainConfig parse_train_args(const std::vector<std::string>& args) {
     }
     if (!inline_value && is_switch) value = "true";
     if (name == "config") {
+      if (value.empty()) throw UsageError("--config: needs a file name");
       config_file = value;
+      config_given = true;
     } else {
       find_flag(name);  // unknown flags fail here, before anything is read
       given.emplace_back(name, value);
     }
   }
-  if (!config_file.empty()) apply_config_file(config_file, c);
+  if (config_given) apply_config_file(config_file, c);
   for (const auto& [name, value] : given) find_flag(name).set(c, value);
   return c;
 }
@@ -243,6 +247,9 @@ nlohmann::json settings_json(const TrainConfig& c) {
 }  // namespace
 
 void apply_config_file(const std::string& path, TrainConfig& c) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw UsageError("--config " + path + ": is a folder, not a JSON file");
   std::ifstream in(path);
   if (!in) throw UsageError("--config " + path + ": cannot open the file");
   nlohmann::json j;
@@ -289,6 +296,20 @@ void apply_config_file(const std::string& path, TrainConfig& c) {
   }
 }
 
+std::vector<std::string> warnings(const TrainConfig& c) {
+  std::vector<std::string> w;
+  if (c.learning_starts >= c.total_timesteps)
+    w.push_back("--learning-starts " + std::to_string(c.learning_starts) +
+                " is not below --total-timesteps: the run makes no gradient step");
+  if (c.eval_freq > c.total_timesteps)
+    w.push_back("--eval-freq is above --total-timesteps: the run has no evaluation");
+  if (c.log_freq > c.total_timesteps)
+    w.push_back("--log-freq is above --total-timesteps: progress.csv stays empty");
+  if (c.checkpoint_freq > c.total_timesteps)
+    w.push_back("--checkpoint-freq is above --total-timesteps: the only checkpoint is the last");
+  return w;
+}
+
 void check_resume_changes(const TrainConfig& saved, TrainConfig& now) {
   static const std::vector<std::string> allowed = {"total-timesteps", "threads", "checkpoint-freq"};
   std::string refused;
@@ -331,7 +352,22 @@ void finalize(TrainConfig& c) {
   require(c.batch_size <= c.buffer_size, "--batch-size: must not exceed --buffer-size");
   require(c.pause_at >= 0, "--pause-at: must not be negative");
   require(c.tsallis_q >= 1 && c.tsallis_q <= 2, "--tsallis-q: must be in [1, 2]");
-  parse_hidden(c.hidden);
+  for (const Index h : parse_hidden(c.hidden)) {
+    require(h <= 100'000, "--hidden: layer sizes must be at most 100000");
+  }
+  // A flag of another algorithm is a mistake, not a setting to ignore.
+  const TrainConfig defaults;
+  require(c.algo != "sac" || c.lambda_.empty(),
+          "--lambda: is MDPO's coefficient; SAC's is --alpha");
+  require(c.algo == "sac" || c.alpha == defaults.alpha,
+          "--alpha: is SAC's coefficient; MDPO's is --lambda");
+  require(c.algo == "sac" || c.bregman == "tsallis" || c.tsallis_q == defaults.tsallis_q,
+          "--tsallis-q: needs --bregman tsallis (kl is q = 1)");
+  require(c.algo != "sac" || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
+                              c.bregman_step == defaults.bregman_step &&
+                              c.old_policy_interval == defaults.old_policy_interval),
+          "--bregman, --tsallis-q, --bregman-step, --old-policy-interval: MDPO's settings, not "
+          "SAC's");
   if (c.algo == "sac") {
     parse_coef("alpha", c.alpha);
   } else {
@@ -344,6 +380,15 @@ void finalize(TrainConfig& c) {
   }
   if (c.preset == "mdpo-auto-released") {
     require(c.algo == "mdpo-auto", "--preset mdpo-auto-released: needs --algo mdpo-auto");
+    // The preset decides these: a flag that asks otherwise is refused, not overridden.
+    auto preset_sets = [&](bool keeps, const char* flag, const char* value) {
+      require(keeps, std::string("--preset mdpo-auto-released sets --") + flag + " " + value +
+                         "; drop the other value given");
+    };
+    preset_sets(c.old_policy_interval == defaults.old_policy_interval || c.old_policy_interval == 1,
+                "old-policy-interval", "1");
+    preset_sets(c.bregman_step == 0.4, "bregman-step", "0.4");
+    preset_sets(c.bregman == "kl" && c.tsallis_q == defaults.tsallis_q, "bregman", "kl");
     c.old_policy_interval = 1;           // --sgd_steps=1: pi_k is re-copied after every step
     c.bregman_step = 0.4;                // --klcoeff=0.4
     c.bregman = "kl";                    // log_type = "log": Shannon log-probabilities...

@@ -74,6 +74,9 @@ std::string config_json(const TrainConfig& c);
 // Records the allowed changes in now.resume_changes.
 void check_resume_changes(const TrainConfig& saved, TrainConfig& now);
 
+// Settings that are legal but probably not meant (a run that learns nothing): one line each.
+std::vector<std::string> warnings(const TrainConfig& c);
+
 // Checks ranges and applies the preset; throws UsageError.
 void finalize(TrainConfig& c);
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,8 @@ int train(const std::vector<std::string>& args) {
   }
   if (c.run_dir.empty()) c.run_dir = default_run_dir(c);
   mdpo::rl::finalize(c);
+  for (const std::string& w : mdpo::rl::warnings(c))
+    std::fprintf(stderr, "mdpo: warning: %s\n", w.c_str());
   const mdpo::rl::TrainResult r = mdpo::rl::train(c, std::cerr);
   std::cerr << "\n";
   if (!r.last_eval.empty()) {
@@ -115,6 +118,11 @@ int main(int argc, char** argv) {
     throw UsageError("unknown command '" + cmd + "'");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "mdpo: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "mdpo: out of memory: the run needs more than this machine has (check "
+                 "--buffer-size, --batch-size, --hidden)\n");
     return 2;
   } catch (const std::invalid_argument& e) {  // an unknown env id, for one
     std::fprintf(stderr, "mdpo: %s\n", e.what());

@@ -52,6 +52,23 @@ struct Counters {
   UpdateMetrics win_metrics;  // sums
 };
 
+// The buffer capacity, if its floats fit in this machine's memory; else a UsageError saying how
+// much it would take (a buffer past it would be killed by the kernel on first touch, not fail).
+Index fitting_capacity(std::int64_t capacity, const env::Env& e) {
+  const double bytes =
+      static_cast<double>(capacity) * 4.0 * static_cast<double>(2 * e.obs_dim() + e.act_dim() + 3);
+  const double memory =
+      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && bytes > 0.9 * memory) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg,
+                  "--buffer-size %lld: the replay buffer needs %.1f GiB, this machine has %.1f",
+                  static_cast<long long>(capacity), bytes / (1 << 30), memory / (1 << 30));
+    throw UsageError(msg);
+  }
+  return capacity;
+}
+
 class Trainer {
  public:
   Trainer(const TrainConfig& c, std::ostream& log)
@@ -60,7 +77,7 @@ class Trainer {
         env_(env::make_env(c.env)),
         eval_env_(env::make_env(c.env)),
         agent_(make_agent(c, *env_)),
-        buffer_(c.buffer_size, env_->obs_dim(), env_->act_dim()),
+        buffer_(fitting_capacity(c.buffer_size, *env_), env_->obs_dim(), env_->act_dim()),
         explore_(nn::Rng::stream(c.seed, "explore")),
         replay_(nn::Rng::stream(c.seed, "replay")),
         noise_(nn::Rng::stream(c.seed, "update_noise")),

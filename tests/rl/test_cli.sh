@@ -30,6 +30,15 @@ expect 2 "mdpo: --seed: expected a non-negative integer, got '999999999999999999
 expect 2 "mdpo: --eval-episodes: must be at most 1000000" train --eval-episodes 4294967297 --run-dir /tmp/mdpo_cli_unused
 expect 2 "mdpo: --batch-size: must not exceed --buffer-size" train --buffer-size 100 --run-dir /tmp/mdpo_cli_unused
 
+expect 2 "mdpo: --buffer-size 10000000000: the replay buffer needs 1043.1 GiB, this machine has $(awk '/MemTotal/{printf "%.1f", $2 / 1048576}' /proc/meminfo)" \
+  train --env Hopper-v4 --buffer-size 10000000000 --run-dir /tmp/mdpo_cli_unused
+expect 2 "mdpo: --lambda: is MDPO's coefficient; SAC's is --alpha" train --algo sac --lambda garbage --run-dir /tmp/mdpo_cli_unused
+expect 2 "mdpo: --alpha: is SAC's coefficient; MDPO's is --lambda" train --algo mdpo --alpha 0.1 --run-dir /tmp/mdpo_cli_unused
+expect 2 "mdpo: --tsallis-q: needs --bregman tsallis (kl is q = 1)" train --algo mdpo --tsallis-q 1.5 --run-dir /tmp/mdpo_cli_unused
+expect 2 "mdpo: --preset mdpo-auto-released sets --bregman kl; drop the other value given" train --preset mdpo-auto-released --bregman tsallis --run-dir /tmp/mdpo_cli_unused
+expect 2 "mdpo: --config: needs a file name" train --config ''
+expect 2 "mdpo: --config .: is a folder, not a JSON file" train --config .
+
 # Resuming with other settings: refused, each differing key named with both values; the allowed
 # ones are recorded in config.json.
 run=$(mktemp -d)/run
