@@ -1,9 +1,10 @@
 // Every distinct matrix product of a SAC and an MDPO-Auto update (Walker2d sizes, batch 256,
 // hidden 256, float, column-major as the engine stores them), timed in one process with each
-// GEMM library Debian has: Eigen (the engine today), oneDNN matmul, OpenBLAS, BLIS and libxsmm,
-// next to the core's fp32 FMA peak from a tight FMA loop. Prints a Markdown table of GFLOP/s
-// (best of `rounds` rounds of `reps` calls, 1 thread) and, for oneDNN, the heap allocations of
-// one execute() (the engine's step allocates nothing).
+// GEMM library Debian has: Eigen, oneDNN matmul, OpenBLAS, BLIS and libxsmm (what the engine
+// uses, autodiff/gemm.hpp), next to the core's fp32 FMA peak from a tight FMA loop. Prints a
+// Markdown table of GFLOP/s (best of `rounds` rounds of `reps` calls, 1 thread; bf16 columns:
+// bf16 inputs, f32 output) and, for oneDNN, the heap allocations of one execute() (the engine's
+// step allocates nothing).
 //
 //   build/bench/bench_gemm [rounds=15] [reps=200]
 //
@@ -185,6 +186,30 @@ std::function<void()> xsmm(const Shape& s, Operands& o) {
   };
 }
 
+// libxsmm with bf16 inputs and f32 output (its kernels for avx512_bf16 take A in the "VNNI"
+// layout: pairs of k rows interleaved, which libxsmm calls LIBXSMM_GEMM_FLAG_VNNI_A); plain
+// products only, operands converted before timing.
+std::function<void()> xsmm_bf16(const Shape& s, Operands& o) {
+  if (s.ta || s.tb || s.k % 2) return {};
+  const libxsmm_blasint m = s.m, n = s.n, k = s.k, lda = s.m, ldb = s.k, ldc = s.m;
+  const float alpha = 1, beta = 0;
+  const int flags = LIBXSMM_GEMM_FLAG_VNNI_A;
+  auto f = libxsmm_bsmmdispatch(m, n, k, &lda, &ldb, &ldc, &alpha, &beta, &flags, nullptr);
+  if (!f) return {};
+  auto bf = [](float x) {
+    std::uint32_t b;
+    std::memcpy(&b, &x, 4);
+    return static_cast<libxsmm_bfloat16>((b + 0x7fff + ((b >> 16) & 1)) >> 16);
+  };
+  auto a = std::make_shared<std::vector<libxsmm_bfloat16>>(s.m * s.k);
+  auto b = std::make_shared<std::vector<libxsmm_bfloat16>>(s.k * s.n);
+  for (int kk = 0; kk < s.k; ++kk)  // VNNI: element (i, kk) at ((kk / 2) * m + i) * 2 + kk % 2
+    for (int i = 0; i < s.m; ++i) (*a)[((kk / 2) * s.m + i) * 2 + kk % 2] = bf(o.a(i, kk));
+  for (int j = 0; j < s.n; ++j)
+    for (int kk = 0; kk < s.k; ++kk) (*b)[j * s.k + kk] = bf(o.b(kk, j));
+  return [=, &o] { f(a->data(), b->data(), o.c.data()); };
+}
+
 // The fp32 FMA peak of one core: independent FMA chains on the widest vectors it has, fully
 // unrolled so that they stay in registers (a rolled loop keeps them in memory: a third of it).
 __attribute__((target("avx512f"), noinline)) double fma_peak_avx512() {
@@ -270,7 +295,7 @@ int main(int argc, char** argv) {
               avx512 ? "AVX-512" : "AVX2", peak);
   std::printf(
       "| product m x k x n | Eigen | oneDNN f32 | OpenBLAS | BLIS | libxsmm | oneDNN bf16 "
-      "|\n|---|---|---|---|---|---|---|\n");
+      "| libxsmm bf16 |\n|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> impls;
   long dnnl_allocs = -1;
   for (const Shape& s : update_shapes()) {
@@ -280,7 +305,8 @@ int main(int argc, char** argv) {
     const std::vector<std::function<void()>> calls = {
         eigen(s, o),         dnnl.call(s, o, dnnl::memory::data_type::f32, &impl_f32),
         openblas.call(s, o), blis.call(s, o),
-        xsmm(s, o),          dnnl.call(s, o, dnnl::memory::data_type::bf16, &impl_bf16)};
+        xsmm(s, o),          dnnl.call(s, o, dnnl::memory::data_type::bf16, &impl_bf16),
+        xsmm_bf16(s, o)};
     std::printf("| %s |", s.name().c_str());
     calls[0]();
     const Mat want = o.c;
@@ -291,7 +317,7 @@ int main(int argc, char** argv) {
         f();
         // bf16 inputs: 8 bits of mantissa, so a relative error of k * 2^-8 at worst.
         const double err = (o.c - want).cwiseAbs().maxCoeff() / want.cwiseAbs().maxCoeff();
-        if (err > (i == 5 ? 0.05 : 1e-4)) {
+        if (err > (i >= 5 ? 0.05 : 1e-4)) {
           std::printf(" wrong (%.1e) |", err);
           continue;
         }
