@@ -7,6 +7,7 @@ mdpo_add_library(rl rl
   config.cpp
   run_files.cpp
   trainer.cpp
+  counters.cpp
 )
 target_link_libraries(mdpo_rl PUBLIC mdpo_nn mdpo_env PRIVATE nlohmann_json::nlohmann_json)
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -12,6 +13,7 @@
 
 #include "autodiff/threads.hpp"
 #include "rl/agents.hpp"
+#include "rl/counters.hpp"
 #include "rl/replay_buffer.hpp"
 #include "rl/run_files.hpp"
 
@@ -40,17 +42,6 @@ void to_row(const std::vector<double>& v, Matrix<float>& row) {
   for (std::size_t i = 0; i < v.size(); ++i)
     row(0, static_cast<Index>(i)) = static_cast<float>(v[i]);
 }
-
-// Everything that changes as training goes, apart from the agent, buffer and envs.
-struct Counters {
-  std::int64_t step = 0, episodes = 0, updates = 0, evals = 0;
-  double episode_return = 0;
-  std::int64_t episode_length = 0;
-  // The current progress.csv window.
-  double win_return_sum = 0, win_length_sum = 0, win_last_return = NAN;
-  std::int64_t win_episodes = 0, win_updates = 0;
-  UpdateMetrics win_metrics;  // sums
-};
 
 // The buffer capacity, if its floats fit in this machine's memory; else a UsageError saying how
 // much it would take (a buffer past it would be killed by the kernel on first touch, not fail).
@@ -286,34 +277,18 @@ class Trainer {
     files_.append_eval(k_.step, last_eval_);
   }
 
+  // The loop's random streams, by their names in the checkpoint.
+  std::array<std::pair<const char*, nn::Rng*>, 3> rngs() {
+    return {{{"explore", &explore_}, {"replay", &replay_}, {"update_noise", &noise_}}};
+  }
+
   void checkpoint() {
     nn::TensorArchive a;
     agent_->save(a);
     buffer_.save(a, "replay");
     save_env_state(a, "env", env_->capture());
-    for (auto [name, rng] : {std::pair<const char*, nn::Rng*>{"explore", &explore_},
-                             {"replay", &replay_},
-                             {"update_noise", &noise_}}) {
-      for (int i = 0; i < 4; ++i) {
-        a.put_int(std::string("rng.") + name + "." + std::to_string(i),
-                  static_cast<std::int64_t>(rng->state()[static_cast<std::size_t>(i)]));
-      }
-    }
-    const Counters& k = k_;
-    for (auto [name, v] : {std::pair<const char*, std::int64_t>{"step", k.step},
-                           {"episodes", k.episodes},
-                           {"updates", k.updates},
-                           {"evals", k.evals},
-                           {"episode_length", k.episode_length},
-                           {"win_episodes", k.win_episodes},
-                           {"win_updates", k.win_updates}}) {
-      a.put_int(std::string("counters.") + name, v);
-    }
-    Matrix<double> f(1, 9);
-    f << k.episode_return, k.win_return_sum, k.win_length_sum, k.win_last_return,
-        k.win_metrics.actor_loss, k.win_metrics.critic_loss, k.win_metrics.coef,
-        k.win_metrics.coef_loss, k.win_metrics.entropy;
-    a.put("counters.sums", f);
+    for (auto [name, rng] : rngs()) save_rng(a, std::string("rng.") + name, *rng);
+    k_.save(a);
     a.put("obs", Matrix<double>(Eigen::Map<const Matrix<double>>(obs_.data(), 1,
                                                                  static_cast<Index>(obs_.size()))));
     Matrix<double> last(1, static_cast<Index>(last_eval_.size()));
@@ -330,31 +305,8 @@ class Trainer {
     agent_->load(a);
     buffer_.load(a, "replay");
     env_->restore(load_env_state(a, "env"));
-    for (auto [name, rng] : {std::pair<const char*, nn::Rng*>{"explore", &explore_},
-                             {"replay", &replay_},
-                             {"update_noise", &noise_}}) {
-      nn::Rng::State s;
-      for (int i = 0; i < 4; ++i) {
-        s[static_cast<std::size_t>(i)] = static_cast<std::uint64_t>(
-            a.get_int(std::string("rng.") + name + "." + std::to_string(i)));
-      }
-      rng->set_state(s);
-    }
-    k_.step = a.get_int("counters.step");
-    k_.episodes = a.get_int("counters.episodes");
-    k_.updates = a.get_int("counters.updates");
-    k_.evals = a.get_int("counters.evals");
-    k_.episode_length = a.get_int("counters.episode_length");
-    k_.win_episodes = a.get_int("counters.win_episodes");
-    k_.win_updates = a.get_int("counters.win_updates");
-    Matrix<double> f(1, 9);
-    a.get("counters.sums", f);
-    k_.episode_return = f(0);
-    k_.win_return_sum = f(1);
-    k_.win_length_sum = f(2);
-    k_.win_last_return = f(3);
-    k_.win_metrics = {f(4), f(5), f(6), f(7), f(8)};
-    check_counters();
+    for (auto [name, rng] : rngs()) rng->set_state(load_rng(a, std::string("rng.") + name));
+    k_.load(a, c_.total_timesteps, c_.eval_freq);
     Matrix<double> o(1, env_->obs_dim());
     a.get("obs", o);
     if (!o.allFinite()) throw nn::FormatError("checkpoint: the observation holds NaN or infinity");
@@ -368,25 +320,6 @@ class Trainer {
     files_.cut_to_checkpoint(a);  // everything loaded: only now are the files touched
     if (c_.config_changed) nn::write_file_atomic(files_.path("config.json"), config_json(c_));
     log_ << "resuming " << c_.run_dir << " at step " << k_.step << "\n";
-  }
-
-  // A checksum proves a file intact, not sensible: counters out of range are refused (one set
-  // to INT64_MIN ran practically forever).
-  void check_counters() const {
-    const std::int64_t total = c_.total_timesteps;
-    auto in = [](std::int64_t v, std::int64_t lo, std::int64_t hi) { return lo <= v && v <= hi; };
-    const Counters& k = k_;
-    const bool ok = in(k.step, 0, total) && in(k.episodes, 0, k.step) && in(k.updates, 0, k.step) &&
-                    in(k.evals, 0, k.step / c_.eval_freq + 1) && in(k.episode_length, 0, k.step) &&
-                    in(k.win_episodes, 0, k.episodes) && in(k.win_updates, 0, k.updates) &&
-                    std::isfinite(k.episode_return) && std::isfinite(k.win_return_sum) &&
-                    std::isfinite(k.win_length_sum);
-    if (!ok) {
-      throw nn::FormatError(files_.path("checkpoint.bin") + ": counters out of range (step " +
-                            std::to_string(k.step) + " of " + std::to_string(total) +
-                            ", episodes " + std::to_string(k.episodes) + ", updates " +
-                            std::to_string(k.updates) + ")");
-    }
   }
 
   TrainConfig c_;
