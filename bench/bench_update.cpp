@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "autodiff/threads.hpp"
-#include "rl/agents.hpp"
+#include "rl/algorithms.hpp"
 #include "rl/replay_buffer.hpp"
 
 namespace {

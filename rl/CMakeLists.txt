@@ -8,6 +8,7 @@ mdpo_add_library(rl rl
   run_files.cpp
   trainer.cpp
   counters.cpp
+  env_state.cpp
 )
 target_link_libraries(mdpo_rl PUBLIC mdpo_nn mdpo_env PRIVATE nlohmann_json::nlohmann_json)
 

@@ -33,8 +33,4 @@ class Agent {
   virtual void load(const nn::TensorArchive& archive) = 0;
 };
 
-// The policy's deterministic or stochastic action at one observation, on a small tape of its own.
-void policy_action(TanhGaussianPolicy<float>& policy, Tape<float>& tape, const Matrix<float>& obs,
-                   const Matrix<float>& eps, bool deterministic, Matrix<float>& action);
-
 }  // namespace mdpo::rl

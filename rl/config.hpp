@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "rl/agents.hpp"
+#include "rl/algorithms.hpp"
 
 namespace mdpo::rl {
 

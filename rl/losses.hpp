@@ -8,17 +8,9 @@
 #pragma once
 
 #include "rl/policy.hpp"
+#include "rl/replay_buffer.hpp"
 
 namespace mdpo::rl {
-
-// A batch of transitions: obs and next_obs B x obs_dim, actions B x act_dim in [-1, 1],
-// rewards and terminated B x 1 (terminated is 1 for a true terminal state, 0 otherwise;
-// time-limit truncation is not terminal).
-template <class T>
-struct Batch {
-  Matrix<T> obs, actions, rewards, next_obs, terminated;
-  Index size() const { return obs.rows(); }
-};
 
 // Q(s, a) of a critic over concat(s, a): B x 1.
 template <class T>

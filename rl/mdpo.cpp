@@ -8,7 +8,7 @@
 //   5. Polyak update of V_target; every m gradient steps pi_k <- pi
 #include <cmath>
 
-#include "rl/agents.hpp"
+#include "rl/algorithms.hpp"
 
 namespace mdpo::rl {
 

@@ -133,4 +133,12 @@ template Matrix<float> unscale_action(const Matrix<float>&, const Matrix<float>&
 template Matrix<double> unscale_action(const Matrix<double>&, const Matrix<double>&,
                                        const Matrix<double>&);
 
+void policy_action(TanhGaussianPolicy<float>& policy, Tape<float>& t, const Matrix<float>& obs,
+                   const Matrix<float>& eps, bool deterministic, Matrix<float>& action) {
+  t.reset();
+  Var<float> o = t.input(obs);
+  action = deterministic ? policy.deterministic_action(t, o).value()
+                         : policy.sample(t, o, t.input(eps), nn::Grad::kFrozen).action.value();
+}
+
 }  // namespace mdpo::rl

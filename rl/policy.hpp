@@ -96,4 +96,8 @@ Matrix<T> unscale_action(const Matrix<T>& env_action, const Matrix<T>& low, cons
 extern template class TanhGaussianPolicy<float>;
 extern template class TanhGaussianPolicy<double>;
 
+// The policy's deterministic or stochastic action at one observation, on a small tape of its own.
+void policy_action(TanhGaussianPolicy<float>& policy, Tape<float>& tape, const Matrix<float>& obs,
+                   const Matrix<float>& eps, bool deterministic, Matrix<float>& action);
+
 }  // namespace mdpo::rl

@@ -5,11 +5,23 @@
 
 #include <string>
 
+#include "autodiff/tensor.hpp"
 #include "nn/archive.hpp"
 #include "nn/random.hpp"
-#include "rl/losses.hpp"
 
 namespace mdpo::rl {
+
+using ad::Index;
+using ad::Matrix;
+
+// A batch of transitions: obs and next_obs B x obs_dim, actions B x act_dim in [-1, 1],
+// rewards and terminated B x 1 (terminated is 1 for a true terminal state, 0 otherwise;
+// time-limit truncation is not terminal).
+template <class T>
+struct Batch {
+  Matrix<T> obs, actions, rewards, next_obs, terminated;
+  Index size() const { return obs.rows(); }
+};
 
 class ReplayBuffer {
  public:

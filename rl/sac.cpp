@@ -7,7 +7,7 @@
 //   5. Polyak update of the target critics
 #include <cmath>
 
-#include "rl/agents.hpp"
+#include "rl/algorithms.hpp"
 
 namespace mdpo::rl {
 
@@ -128,14 +128,6 @@ class Sac final : public Agent {
 };
 
 }  // namespace
-
-void policy_action(TanhGaussianPolicy<float>& policy, Tape<float>& t, const Matrix<float>& obs,
-                   const Matrix<float>& eps, bool deterministic, Matrix<float>& action) {
-  t.reset();
-  Var<float> o = t.input(obs);
-  action = deterministic ? policy.deterministic_action(t, o).value()
-                         : policy.sample(t, o, t.input(eps), nn::Grad::kFrozen).action.value();
-}
 
 std::unique_ptr<Agent> make_sac(const AgentConfig& config, std::uint64_t seed) {
   return std::make_unique<Sac>(config, seed);

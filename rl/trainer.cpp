@@ -12,7 +12,7 @@
 #include <ostream>
 
 #include "autodiff/threads.hpp"
-#include "rl/agents.hpp"
+#include "rl/algorithms.hpp"
 #include "rl/counters.hpp"
 #include "rl/replay_buffer.hpp"
 #include "rl/run_files.hpp"
@@ -373,10 +373,6 @@ TrainResult train(const TrainConfig& c, std::ostream& log) {
   Trainer t(c, log);
   return t.run();
 }
-
-}  // namespace mdpo::rl
-
-namespace mdpo::rl {
 
 std::vector<double> evaluate_saved_policy(const std::string& path, int episodes,
                                           std::uint64_t seed) {

@@ -16,7 +16,7 @@
 #include "autodiff/threads.hpp"
 #include "nn/adam.hpp"
 #include "nn/layers.hpp"
-#include "rl/agents.hpp"
+#include "rl/algorithms.hpp"
 #include "rl/replay_buffer.hpp"
 
 extern "C" {
