@@ -17,7 +17,6 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_models.cpp CONTENT "$
 mdpo_add_library(env env
   env.cpp
   mujoco_base.cpp
-  model_dump.cpp
   walker2d.cpp
   hopper.cpp
   inverted_pendulum.cpp

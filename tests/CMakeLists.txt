@@ -53,6 +53,7 @@ add_test(NAME "train: resumed after SIGKILL or SIGINT, a run writes the same CSV
 add_executable(env_tests
   main.cpp
   mujoco_env/test_models.cpp
+  mujoco_env/model_dump.cpp
   mujoco_env/test_envs.cpp
   mujoco_env/test_envs_more.cpp
 )

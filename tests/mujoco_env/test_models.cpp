@@ -9,7 +9,7 @@
 #include <sstream>
 #include <vector>
 
-#include "mujoco_env/model_dump.hpp"
+#include "model_dump.hpp"
 #include "mujoco_env/mujoco_base.hpp"
 
 namespace mdpo::env {

@@ -1,4 +1,4 @@
-#include "mujoco_env/model_dump.hpp"
+#include "model_dump.hpp"
 
 #include <cstdio>
 #include <sstream>
