@@ -5,12 +5,12 @@
 #include <torch/torch.h>
 
 #include <chrono>
-#include <fstream>
-#include <set>
-#include <string>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <set>
+#include <string>
 
 namespace {
 
