@@ -1,5 +1,8 @@
 #include "autodiff/gemm.hpp"
 
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
 #include <vector>
 
 #ifdef MDPO_HAVE_LIBXSMM
@@ -26,6 +29,35 @@ void set_fast_gemm(bool on) {
 
 bool fast_gemm() { return g_fast; }
 
+namespace {
+Precision g_precision = Precision::fp32;
+}
+
+bool bf16_supported(std::string* why) {
+  std::string reason;
+#ifdef MDPO_HAVE_LIBXSMM
+  const int arch = libxsmm_get_target_archid();
+  if (arch < LIBXSMM_X86_AVX512_CPX) {
+    reason = std::string("--precision bf16: this CPU has no AVX-512 BF16 or AMX (libxsmm sees ") +
+             libxsmm_get_target_arch() + "); use --precision fp32";
+  }
+#else
+  reason =
+      "--precision bf16: this build has no libxsmm (scripts/install-deps installs "
+      "libxsmm-dev; then rebuild)";
+#endif
+  if (why) *why = reason;
+  return reason.empty();
+}
+
+void set_precision(Precision p) {
+  std::string why;
+  if (p == Precision::bf16 && !bf16_supported(&why)) throw std::runtime_error(why);
+  g_precision = p;
+}
+
+Precision precision() { return g_precision; }
+
 #ifdef MDPO_HAVE_LIBXSMM
 namespace {
 
@@ -42,11 +74,97 @@ float* transpose_scratch(int slot, Index size) {
 // Aᵀ B with few output columns, where the copy of A costs more than the product saves.
 bool eigen_is_faster(bool ta, Index n) { return n < 2 || (ta && n < 16); }
 
+// bf16 pays where both k and n are at least 16 (bench_update's BM_SacGemmShape, 1 thread: 256^3
+// 1.8x, 256x17x256 1.6x, Aᵀ B 1.5x; but 256x256x6 0.64x and Aᵀ B with 1 or 6 columns 3-16x
+// slower, the operands' conversion costing more than the product saves). The others, the
+// networks' output layers (2% of an update's multiply-adds), stay fp32.
+bool bf16_pays(Index k, Index n) { return k >= 16 && n >= 16; }
+
+// bf16 operands: float rounded to nearest even, the top 16 bits kept (NaN and infinity are never
+// met: a non-finite value stops the run before it reaches a product).
+inline std::uint32_t bf16_bits(float x) {
+  std::uint32_t u;
+  std::memcpy(&u, &x, sizeof u);
+  return (u + 0x7fffu + ((u >> 16) & 1u)) >> 16;
+}
+inline std::uint32_t bf16_pair(float lo, float hi) { return bf16_bits(lo) | bf16_bits(hi) << 16; }
+
+std::uint32_t* bf16_scratch(int slot, Index words) {
+  thread_local std::vector<std::uint32_t> buffers[2];
+  std::vector<std::uint32_t>& v = buffers[slot];
+  if (static_cast<Index>(v.size()) < words) v.resize(static_cast<std::size_t>(words));
+  return v.data();
+}
+
+// The conversions are built for AVX-512 as well as the build's own target and picked at run time
+// (bf16 runs only where AVX-512 BF16 is), so a build without -march=native converts as fast.
+#define MDPO_CLONES __attribute__((target_clones("avx512f", "default")))
+
+// A (m x k, column-major) in libxsmm's VNNI layout: k in pairs, the pair (A(i, 2p), A(i, 2p+1))
+// in one 32-bit word at p m + i; an odd k ends with a zero column.
+MDPO_CLONES void a_to_vnni(std::uint32_t* out, const float* a, Index lda, Index m, Index k) {
+  for (Index p = 0; p < k / 2; ++p) {
+    const float *x = a + 2 * p * lda, *y = x + lda;
+    std::uint32_t* o = out + p * m;
+    for (Index i = 0; i < m; ++i) o[i] = bf16_pair(x[i], y[i]);
+  }
+  if (k & 1) {
+    const float* x = a + (k - 1) * lda;
+    std::uint32_t* o = out + k / 2 * m;
+    for (Index i = 0; i < m; ++i) o[i] = bf16_bits(x[i]);
+  }
+}
+
+// B (k x n, column-major) as bf16 with leading dimension k rounded up to even (zero-padded).
+MDPO_CLONES void b_to_bf16(std::uint16_t* out, const float* b, Index ldb, Index k, Index n) {
+  const Index k2 = k + (k & 1);
+  for (Index j = 0; j < n; ++j) {
+    const float* x = b + j * ldb;
+    std::uint16_t* o = out + j * k2;
+    for (Index kk = 0; kk < k; ++kk) o[kk] = static_cast<std::uint16_t>(bf16_bits(x[kk]));
+    if (k & 1) o[k] = 0;
+  }
+}
+
+bool bf16_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, const float* b, Index ldb,
+               bool tb, Index m, Index k, Index n, bool add) {
+  const Index k2 = k + (k & 1);
+  const libxsmm_blasint mm = m, nn = n, kk = k2, ld_a = m, ld_b = k2, ld_c = ldc;
+  const float alpha = 1, beta = add ? 1.f : 0.f;
+  const int flags = LIBXSMM_GEMM_FLAG_VNNI_A;
+  const libxsmm_bsmmfunction kernel =
+      libxsmm_bsmmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, &flags, nullptr);
+  if (!kernel) return false;
+  if (ta) {  // transposed first by libxsmm (fast), then converted in order (vectorized)
+    float* t = transpose_scratch(0, m * k);
+    libxsmm_otrans(t, a, sizeof(float), k, m, lda, m);
+    a = t;
+    lda = m;
+  }
+  if (tb) {
+    float* t = transpose_scratch(1, k * n);
+    libxsmm_otrans(t, b, sizeof(float), n, k, ldb, k);
+    b = t;
+    ldb = k;
+  }
+  std::uint32_t* av = bf16_scratch(0, m * k2 / 2);
+  auto* bv = reinterpret_cast<std::uint16_t*>(bf16_scratch(1, (k2 * n + 1) / 2));
+  a_to_vnni(av, a, lda, m, k);
+  b_to_bf16(bv, b, ldb, k, n);
+  kernel(reinterpret_cast<const libxsmm_bfloat16*>(av),
+         reinterpret_cast<const libxsmm_bfloat16*>(bv), c);
+  return true;
+}
+
 }  // namespace
 
 bool detail::fast_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, const float* b,
                        Index ldb, bool tb, Index m, Index k, Index n, bool add) {
-  if (!g_fast || m == 0 || n == 0 || k == 0 || eigen_is_faster(ta, n)) return false;
+  if (m == 0 || n == 0 || k == 0) return false;
+  if (g_precision == Precision::bf16 && bf16_pays(k, n)) {
+    return bf16_gemm(c, ldc, a, lda, ta, b, ldb, tb, m, k, n, add);
+  }
+  if (!g_fast || eigen_is_faster(ta, n)) return false;
   // Leading dimensions as they are; a transposed operand is made a dense plain one first.
   const libxsmm_blasint mm = m, nn = n, kk = k, ld_a = ta ? m : lda, ld_b = tb ? k : ldb,
                         ld_c = ldc;

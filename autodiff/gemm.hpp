@@ -5,9 +5,24 @@
 // shape and cached by libxsmm; a call allocates nothing.
 #pragma once
 
+#include <string>
+
 #include "autodiff/tensor.hpp"
 
 namespace mdpo::ad {
+
+// fp32: float products in float. bf16: float products with an inner size and a column count of
+// 16 or more (all but the networks' output layers) take their inputs rounded to bfloat16 (8 bits
+// of mantissa, round to nearest even) and accumulate and return float, as PyTorch's autocast
+// does; everything else (weights, Adam, losses, elementwise ops, double tapes) stays as it is.
+enum class Precision { fp32, bf16 };
+
+// Whether this CPU and build can run bf16 products at speed (libxsmm's kernels for AVX-512 BF16 or
+// AMX, detected at run time); if not, why not, in one line.
+bool bf16_supported(std::string* why = nullptr);
+// Throws std::runtime_error (the one line of bf16_supported) where bf16 is not supported.
+void set_precision(Precision p);
+Precision precision();
 
 // Whether products may use libxsmm (on by default when it was found at build time). Off: every
 // product is Eigen's; the tests compare the two.

@@ -7,6 +7,7 @@
 // step allocates nothing).
 //
 //   build/bench/bench_gemm [rounds=15] [reps=200]
+//   build/bench/bench_gemm --peak     the FMA peak alone, as fma_peak_gflops=<x>
 //
 // OpenBLAS and BLIS both export cblas_sgemm, so each is dlopen'ed privately
 // (RTLD_LOCAL | RTLD_DEEPBIND); a missing one is a '-' column.
@@ -279,6 +280,12 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IONBF, 0);
+  __builtin_cpu_init();
+  const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (argc > 1 && std::string(argv[1]) == "--peak") {  // for bench/compare: the peak alone
+    std::printf("fma_peak_gflops=%.1f\n", avx512 ? fma_peak_avx512() : fma_peak_avx2());
+    return 0;
+  }
   const int rounds = argc > 1 ? std::atoi(argv[1]) : 15, reps = argc > 2 ? std::atoi(argv[2]) : 200;
   Eigen::setNbThreads(1);
   omp_set_num_threads(1);  // oneDNN (Debian's is built on OpenMP) and BLIS-OpenMP
@@ -288,8 +295,6 @@ int main(int argc, char** argv) {
   const Cblas blis("/usr/lib/x86_64-linux-gnu/libblis.so.4", "bli_thread_set_num_threads");
   Onednn dnnl;
 
-  __builtin_cpu_init();
-  const bool avx512 = __builtin_cpu_supports("avx512f");
   const double peak = avx512 ? fma_peak_avx512() : fma_peak_avx2();
   std::printf("fp32 FMA peak, 1 core (%s, independent chains in registers): %.1f GFLOP/s\n\n",
               avx512 ? "AVX-512" : "AVX2", peak);

@@ -63,6 +63,19 @@ void BM_MdpoAutoUpdateEigen(benchmark::State& state) {
   run_updates(state, false);
   mdpo::ad::set_fast_gemm(true);
 }
+// The same in --precision bf16 (skipped on a CPU without AVX-512 BF16 or AMX).
+void run_bf16(benchmark::State& state, bool sac) {
+  std::string why;
+  if (!mdpo::ad::bf16_supported(&why)) {
+    state.SkipWithError(why.c_str());
+    return;
+  }
+  mdpo::ad::set_precision(mdpo::ad::Precision::bf16);
+  run_updates(state, sac);
+  mdpo::ad::set_precision(mdpo::ad::Precision::fp32);
+}
+void BM_SacUpdateBf16(benchmark::State& state) { run_bf16(state, true); }
+void BM_MdpoAutoUpdateBf16(benchmark::State& state) { run_bf16(state, false); }
 
 // The products of one SAC update (SB3 order), as (rows, depth, cols) of C = A B, each in the
 // orientation the engine runs it (A^T or B^T where the backward takes a transpose).
@@ -167,6 +180,15 @@ void run_gemms(benchmark::State& state, const std::vector<Gemm>& gemms) {
 }
 
 void BM_SacGemmRoofline(benchmark::State& state) { run_gemms(state, sac_update_gemms()); }
+void BM_SacGemmRooflineBf16(benchmark::State& state) {
+  if (!mdpo::ad::bf16_supported()) {
+    state.SkipWithError("no bf16 on this CPU");
+    return;
+  }
+  mdpo::ad::set_precision(mdpo::ad::Precision::bf16);
+  run_gemms(state, sac_update_gemms());
+  mdpo::ad::set_precision(mdpo::ad::Precision::fp32);
+}
 void BM_SacGemmRooflineEigen(benchmark::State& state) {
   mdpo::ad::set_fast_gemm(false);
   run_gemms(state, sac_update_gemms());
@@ -175,8 +197,13 @@ void BM_SacGemmRooflineEigen(benchmark::State& state) {
 
 // Each distinct product of one SAC update alone, repeated on the same operands (hot cache), on
 // 1 thread: where the roofline's time goes. The counter `count` is how often the update runs it.
-void BM_SacGemmShape(benchmark::State& state, Gemm x, int count) {
+void BM_SacGemmShape(benchmark::State& state, Gemm x, int count, bool bf16) {
   mdpo::ad::set_threads(1);
+  if (bf16 && !mdpo::ad::bf16_supported()) {
+    state.SkipWithError("no bf16 on this CPU");
+    return;
+  }
+  mdpo::ad::set_precision(bf16 ? mdpo::ad::Precision::bf16 : mdpo::ad::Precision::fp32);
   Mat a = x.ta ? Mat::Random(x.k, x.m) : Mat::Random(x.m, x.k);
   Mat b = x.tb ? Mat::Random(x.n, x.k) : Mat::Random(x.k, x.n);
   Mat c = Mat::Zero(x.m, x.n);
@@ -190,6 +217,7 @@ void BM_SacGemmShape(benchmark::State& state, Gemm x, int count) {
     }
     benchmark::DoNotOptimize(c.data());
   }
+  mdpo::ad::set_precision(mdpo::ad::Precision::fp32);
   state.counters["count"] = count;
   state.counters["GFLOP/s"] = benchmark::Counter(2.0 * static_cast<double>(x.m * x.k * x.n),
                                                  benchmark::Counter::kIsIterationInvariantRate,
@@ -213,8 +241,11 @@ int register_shapes() {
   for (const auto& [x, count] : distinct) {
     const std::string name = "BM_SacGemmShape/" + std::to_string(x.m) + "x" + std::to_string(x.k) +
                              "x" + std::to_string(x.n) + (x.ta ? "_At" : "") + (x.tb ? "_Bt" : "");
-    benchmark::RegisterBenchmark(name.c_str(), BM_SacGemmShape, x, count)
-        ->Unit(benchmark::kMicrosecond);
+    for (bool bf16 : {false, true}) {
+      benchmark::RegisterBenchmark((name + (bf16 ? "_bf16" : "")).c_str(), BM_SacGemmShape, x,
+                                   count, bf16)
+          ->Unit(benchmark::kMicrosecond);
+    }
   }
   return 0;
 }
@@ -223,12 +254,15 @@ void BM_MdpoAutoGemmRoofline(benchmark::State& state) { run_gemms(state, mdpo_up
 
 // The argument is the thread count.
 BENCHMARK(BM_SacGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacGemmRooflineBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacGemmRooflineEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacUpdateBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdpoAutoGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdpoAutoUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdpoAutoUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MdpoAutoUpdateBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

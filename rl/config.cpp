@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "autodiff/gemm.hpp"
+
 namespace mdpo::rl {
 
 namespace {
@@ -123,6 +125,10 @@ const std::vector<Flag>& flags() {
                 "none, or mdpo-auto-released (the released MDPO-Auto code's settings)", "none",
                 "mdpo-auto-released"),
       MDPO_INT(threads, "threads", "threads of the gradient step's matrix products"),
+      MDPO_ENUM(precision, "precision",
+                "fp32, or bf16: matrix products take bfloat16 inputs and accumulate in float "
+                "(needs AVX-512 BF16 or AMX)",
+                "fp32", "bf16"),
       MDPO_STR(run_dir, "run-dir", "output folder (default runs/{env}__{algo}__{seed}__{time})"),
       MDPO_INT(eval_freq, "eval-freq", "env steps between evaluations"),
       MDPO_INT(eval_episodes, "eval-episodes", "deterministic episodes per evaluation"),
@@ -345,6 +351,10 @@ void finalize(TrainConfig& c) {
   require(c.checkpoint_freq > 0 && c.log_freq > 0,
           "--checkpoint-freq, --log-freq: must be positive");
   require(c.threads >= 1 && c.threads <= 1024, "--threads: must be in [1, 1024]");
+  if (c.precision == "bf16") {
+    std::string why;
+    require(ad::bf16_supported(&why), why);
+  }
   // Counts that end up in an int (episodes, m) or in an allocation: ranges a run can have.
   require(c.eval_episodes <= 1'000'000, "--eval-episodes: must be at most 1000000");
   require(c.old_policy_interval <= 2'000'000'000,

@@ -37,7 +37,8 @@ struct TrainConfig {
   std::int64_t old_policy_interval = 1000;  // m
   std::string preset = "none";              // none | mdpo-auto-released
   std::int64_t threads = 1;
-  std::string run_dir;  // default runs/{env}__{algo}__{seed}__{time}
+  std::string precision = "fp32";  // fp32 | bf16 (the matrix products' inputs)
+  std::string run_dir;             // default runs/{env}__{algo}__{seed}__{time}
   std::int64_t eval_freq = 5000;
   std::int64_t eval_episodes = 10;
   std::int64_t checkpoint_freq = 50'000;

@@ -82,6 +82,7 @@ class Trainer {
 
   TrainResult run() {
     ad::set_threads(static_cast<int>(c_.threads));
+    ad::set_precision(c_.precision == "bf16" ? ad::Precision::bf16 : ad::Precision::fp32);
     remove_stale_temporaries();
     if (c_.resume && !files_.has_checkpoint() && fs::exists(files_.path("config.json")) &&
         !fs::exists(files_.path("policy.bin"))) {

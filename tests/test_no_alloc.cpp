@@ -213,7 +213,7 @@ TEST_CASE("Adam steps, Polyak updates and assignments allocate nothing") {
 
 TEST_CASE(
     "a whole SAC or MDPO-Auto gradient step, replay sampling included, allocates nothing, on 1 and "
-    "2 threads") {
+    "2 threads, in fp32 and (where the CPU has it) bf16") {
   rl::AgentConfig c;
   c.obs_dim = 17;
   c.act_dim = 6;
@@ -227,9 +227,21 @@ TEST_CASE(
     for (float& a : act) a = static_cast<float>(rng.uniform(-1, 1));
     buffer.add(obs.data(), act.data(), rng.normal(), next.data(), k % 100 == 0, false);
   }
-  for (auto [sac, threads] : {std::pair{true, 1}, {false, 1}, {true, 2}, {false, 2}}) {
-    INFO(std::string(sac ? "SAC" : "MDPO-Auto") << " on " << threads << " threads");
+  struct Case {
+    bool sac;
+    int threads;
+    bool bf16;
+  };
+  std::vector<Case> cases = {
+      {true, 1, false}, {false, 1, false}, {true, 2, false}, {false, 2, false}};
+  if (bf16_supported()) {
+    for (Case x : std::vector<Case>(cases)) cases.push_back({x.sac, x.threads, true});
+  }
+  for (auto [sac, threads, bf16] : cases) {
+    INFO(std::string(sac ? "SAC" : "MDPO-Auto")
+         << " on " << threads << " threads" << (bf16 ? ", bf16" : ""));
     set_threads(threads);
+    set_precision(bf16 ? Precision::bf16 : Precision::fp32);
     c.old_policy_interval = 2;  // the pi_k copy is part of the measured steps
     std::unique_ptr<rl::Agent> agent = sac ? rl::make_sac(c, 1) : rl::make_mdpo(c, 1);
     rl::Batch<float> batch;
@@ -246,6 +258,7 @@ TEST_CASE(
       for (int i = 0; i < 3; ++i) step();
     });
     set_threads(1);
+    set_precision(Precision::fp32);
     CHECK(n.mallocs == 0);
     CHECK(n.news == 0);
   }

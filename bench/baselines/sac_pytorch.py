@@ -2,7 +2,11 @@
 obs 17, action 6, two hidden layers of 256, batch 256, float32, Adam 3e-4, tau 0.005.
 The critics' gradients are off during the actor loss (their fastest honest form).
 
-usage: python3 sac_pytorch.py THREADS ITERATIONS   -> prints "ms_per_update=<x>"
+With a third argument bf16, every forward pass and loss runs under
+torch.autocast("cpu", dtype=torch.bfloat16): PyTorch's own mixed precision, whose products take
+bf16 inputs (oneDNN's kernels on a CPU with AVX-512 BF16 or AMX) while weights and Adam stay fp32.
+
+usage: python3 sac_pytorch.py THREADS ITERATIONS [fp32|bf16]   -> prints "ms_per_update=<x>"
 """
 import math
 import os
@@ -45,6 +49,11 @@ class Actor(nn.Module):
 
 def main():
     threads, iterations = int(sys.argv[1]), int(sys.argv[2])
+    bf16 = len(sys.argv) > 3 and sys.argv[3] == "bf16"
+
+    def autocast():
+        return torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16)
+
     torch.set_num_threads(threads)
     torch.manual_seed(0)
     actor = Actor()
@@ -68,26 +77,29 @@ def main():
     def update():
         idx = torch.randint(0, n, (BATCH,))
         obs, act, rew, nxt, done = buf_obs[idx], buf_act[idx], buf_rew[idx], buf_next[idx], buf_done[idx]
-        a_pi, logp = actor.sample(obs)
+        with autocast():
+            a_pi, logp = actor.sample(obs)
         alpha_loss = -(log_alpha * (logp.detach() + target_entropy)).mean()
         alpha_opt.zero_grad()
         alpha_loss.backward()
         alpha_opt.step()
         alpha = log_alpha.detach().exp()
-        with torch.no_grad():
+        with torch.no_grad(), autocast():
             a_next, logp_next = actor.sample(nxt)
             sa_next = torch.cat([nxt, a_next], 1)
             q_next = torch.min(q1_t(sa_next), q2_t(sa_next)) - alpha * logp_next
             y = rew + 0.99 * (1 - done) * q_next
-        sa = torch.cat([obs, act], 1)
-        critic_loss = 0.5 * (nn.functional.mse_loss(q1(sa), y) + nn.functional.mse_loss(q2(sa), y))
+        with autocast():
+            sa = torch.cat([obs, act], 1)
+            critic_loss = 0.5 * (nn.functional.mse_loss(q1(sa), y) + nn.functional.mse_loss(q2(sa), y))
         critic_opt.zero_grad()
         critic_loss.backward()
         critic_opt.step()
         for p in critic_params:
             p.requires_grad_(False)
-        sa_pi = torch.cat([obs, a_pi], 1)
-        actor_loss = (alpha * logp - torch.min(q1(sa_pi), q2(sa_pi))).mean()
+        with autocast():
+            sa_pi = torch.cat([obs, a_pi], 1)
+            actor_loss = (alpha * logp - torch.min(q1(sa_pi), q2(sa_pi))).mean()
         actor_opt.zero_grad()
         actor_loss.backward()
         actor_opt.step()
@@ -104,6 +116,10 @@ def main():
         update()
     ms = (time.perf_counter() - start) / iterations * 1e3
     print("loaded: " + loaded_libraries(), file=sys.stderr)
+    if bf16:
+        with autocast():
+            dtype = q1(torch.randn(BATCH, OBS + ACT)).dtype
+        print(f"autocast: the critic's output is {dtype}", file=sys.stderr)
     print(f"ms_per_update={ms:.3f}")
 
 

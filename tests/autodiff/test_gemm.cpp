@@ -3,6 +3,11 @@
 // threads bit for bit.
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+
 #include "autodiff/threads.hpp"
 
 namespace mdpo::ad {
@@ -90,6 +95,63 @@ TEST_CASE("product: libxsmm is in use when it was built in") {
 #else
   CHECK_FALSE(fast_gemm());
 #endif
+}
+
+// x rounded to bfloat16 (nearest even), as the bf16 products round their inputs.
+double to_bf16(float x) {
+  std::uint32_t u;
+  std::memcpy(&u, &x, sizeof u);
+  u = ((u + 0x7fffu + ((u >> 16) & 1u)) >> 16) << 16;
+  float r;
+  std::memcpy(&r, &u, sizeof r);
+  return r;
+}
+
+TEST_CASE("product in bf16: inputs rounded to bfloat16, accumulated in float") {
+  std::string why;
+  if (!bf16_supported(&why)) {
+    CHECK_THROWS_WITH(set_precision(Precision::bf16), why.c_str());
+    CHECK(precision() == Precision::fp32);
+    MESSAGE("bf16 not checked here: " << why);
+    return;
+  }
+  // Odd k (23, 17) takes the zero-padded path; transposes, accumulation and a column split too;
+  // the last four have fewer than 16 columns or inner size, and stay fp32.
+  const std::vector<Case> cases = {
+      {256, 23, 256, false, false, false}, {256, 256, 256, false, false, true},
+      {17, 256, 256, true, false, true},   {256, 256, 23, false, true, true},
+      {64, 33, 96, true, true, false},     {256, 17, 300, false, false, true},
+      {256, 256, 1, false, false, false},  {256, 256, 6, true, false, true},
+      {256, 6, 256, false, true, false},   {7, 5, 3, false, false, true}};
+  for (const Case& c : cases) {
+    INFO(c.m, "x", c.k, "x", c.n, c.ta ? " At" : "", c.tb ? " Bt" : "", c.add ? " +=" : "");
+    const MatF a = c.ta ? MatF::Random(c.k, c.m) : MatF::Random(c.m, c.k);
+    const MatF b = c.tb ? MatF::Random(c.n, c.k) : MatF::Random(c.k, c.n);
+    const MatF c0 = MatF::Random(c.m, c.n);
+    const MatD ad = c.ta ? MatD(a.cast<double>().transpose()) : a.cast<double>();
+    const MatD bd = c.tb ? MatD(b.cast<double>().transpose()) : b.cast<double>();
+    const MatD base = c.add ? MatD(c0.cast<double>()) : MatD(MatD::Zero(c.m, c.n));
+    const MatD exact = base + ad * bd;
+    const MatD rounded = base + ad.unaryExpr([](double x) { return to_bf16(float(x)); }) *
+                                    bd.unaryExpr([](double x) { return to_bf16(float(x)); });
+    set_threads(1);
+    set_precision(Precision::bf16);
+    const MatF got = run(c, a, b, c0);
+    set_threads(2);
+    const MatF two = run(c, a, b, c0);
+    set_threads(1);
+    set_precision(Precision::fp32);
+    CHECK((two.array() == got.array()).all());
+    if (c.k < 16 || c.n < 16) {  // an output layer's shape: stays fp32 (gemm.hpp)
+      CHECK(rel_error(got, exact) < 1e-5);
+      continue;
+    }
+    // The product of the rounded inputs, to float accumulation accuracy: the bf16 path ran.
+    CHECK(rel_error(got, rounded) < 1e-5);
+    // Against the exact product: each term a b within 2^-8 relative (two roundings of 2^-9).
+    const MatD bound = std::ldexp(1.0, -8) * (ad.cwiseAbs() * bd.cwiseAbs()).array() + 1e-5;
+    CHECK(((got.cast<double>() - exact).cwiseAbs().array() <= bound.array()).all());
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <functional>
 #include <sstream>
 
+#include "autodiff/gemm.hpp"
 #include "mujoco_env/env.hpp"
 #include "nn/archive.hpp"
 #include "rl/trainer.hpp"
@@ -118,6 +119,32 @@ TEST_CASE("train: on 2 threads too, two runs with the same seed write identical 
   CHECK(csv_without(a + "/eval.csv", 0) == csv_without(b + "/eval.csv", 0));
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+TEST_CASE("train: --precision bf16 runs are deterministic and differ from fp32 ones") {
+  std::string why;
+  if (!ad::bf16_supported(&why)) {
+    TrainConfig c = small("sac", temp_dir("bf16_refused"), 800);
+    c.precision = "bf16";
+    CHECK_THROWS_WITH_AS(finalize(c), why.c_str(), UsageError);
+    MESSAGE("bf16 runs not checked here: " << why);
+    return;
+  }
+  for (int threads : {1, 2}) {
+    INFO(threads, " threads");
+    const std::string a = temp_dir("bf16_a"), b = temp_dir("bf16_b"), f = temp_dir("bf16_f");
+    for (const std::string& dir : {a, b, f}) {
+      TrainConfig c = small("mdpo-auto", dir, 800);
+      c.threads = threads;
+      if (dir != f) c.precision = "bf16";
+      train(c, quiet);
+    }
+    const std::string pa = csv_without(a + "/progress.csv", 2);
+    CHECK(pa == csv_without(b + "/progress.csv", 2));
+    CHECK(csv_without(a + "/eval.csv", 0) == csv_without(b + "/eval.csv", 0));
+    CHECK(pa != csv_without(f + "/progress.csv", 2));  // the bf16 products did run
+    for (const std::string& dir : {a, b, f}) fs::remove_all(dir);
+  }
 }
 
 TEST_CASE("train: a run stopped after a checkpoint and resumed writes the same CSVs") {
