@@ -47,6 +47,10 @@ case ${1:-} in
         --budgets 100000,200000,300000 &&
       scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs" >> "$P/run.log" 2>&1 &
     echo $! > "$P/pgid"  # setsid makes the child a group leader: its pid is the group's id
+    # setsid also starts a new session, which a kernel with sched_autogroup gives a CPU share of
+    # its own whatever the processes' nice value (measured: the runs at nice 19 took 67% of a core
+    # each beside a build at nice 0 that got 14%). Nice the autogroup too, so the runs yield.
+    echo 19 > "/proc/$!/autogroup" 2> /dev/null || true
     echo "run_paper.sh: running in $P (process group $!, $jobs jobs); log $P/run.log"
     ;;
   stop)

@@ -26,8 +26,15 @@ if(NOT git_commit)
 endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
 set_source_files_properties(config.cpp PROPERTIES COMPILE_DEFINITIONS
-  "MDPO_VERSION=\"${PROJECT_VERSION}\";MDPO_GIT_COMMIT=\"${git_commit}\";MDPO_BUILD_FLAGS=\"${CMAKE_BUILD_TYPE} native=${MDPO_NATIVE} sanitize=${MDPO_SANITIZE} ${CMAKE_CXX_FLAGS_${build_type}}\"")
+  "MDPO_VERSION=\"${PROJECT_VERSION}\";MDPO_GIT_COMMIT=\"${git_commit}\";MDPO_BUILD_FLAGS=\"${CMAKE_BUILD_TYPE} native=${MDPO_NATIVE} sanitize=${MDPO_SANITIZE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}}\"")
 
 add_executable(mdpo main.cpp)
 target_link_libraries(mdpo PRIVATE mdpo_rl)
 install(TARGETS mdpo RUNTIME DESTINATION bin)
+
+option(MDPO_ISA_VARIANTS "Without MDPO_NATIVE: also build mdpo for x86-64-v3 and -v4, started by mdpo on a CPU that runs them" ON)
+if(MDPO_ISA_VARIANTS AND NOT MDPO_NATIVE AND NOT MDPO_SANITIZE AND NOT MDPO_FUZZ
+   AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  include(${PROJECT_SOURCE_DIR}/cmake/IsaVariants.cmake)
+  mdpo_add_isa_variants(${git_commit})
+endif()

@@ -1,10 +1,13 @@
 // The mdpo command: `mdpo train [flags]`, `mdpo eval RUN_DIR|FILE [--episodes K] [--seed S]`.
 // Bad input prints one line and exits with status 2; a stopped run exits 130 (SIGINT) or 143.
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <new>
 #include <string>
@@ -98,9 +101,36 @@ int eval(const std::vector<std::string>& args) {
   return 0;
 }
 
+// A default build puts mdpo-x86-64-v4 (AVX-512) and mdpo-x86-64-v3 (AVX2) beside this binary
+// (cmake/IsaVariants.cmake): run the best one this CPU supports, with the same arguments. No
+// variant there (a -march=native build), or MDPO_NO_DISPATCH=1: this binary runs.
+void exec_best_variant(char** argv) {
+#ifndef MDPO_ISA_VARIANT
+  const char* off = std::getenv("MDPO_NO_DISPATCH");
+  if (off && *off && std::string(off) != "0") return;
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return;
+  __builtin_cpu_init();
+  const std::pair<const char*, bool> levels[] = {
+      {"x86-64-v4", __builtin_cpu_supports("x86-64-v4")},
+      {"x86-64-v3", __builtin_cpu_supports("x86-64-v3")}};
+  for (const auto& [level, runs_here] : levels) {
+    const std::string variant = self.string() + "-" + level;
+    if (runs_here && ::access(variant.c_str(), X_OK) == 0) {
+      ::execv(variant.c_str(), argv);  // returns only if it failed: then this binary runs
+      return;
+    }
+  }
+#else
+  (void)argv;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  exec_best_variant(argv);
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty()) {
