@@ -43,7 +43,10 @@ void Adam<T>::save(TensorArchive& archive, const std::string& prefix) const {
 template <class T>
 void Adam<T>::load(const TensorArchive& archive, const std::string& prefix) {
   const std::int64_t t = archive.get_int(prefix + ".step");
-  if (t < 0) throw FormatError(prefix + ".step: negative (" + std::to_string(t) + ")");
+  // No run takes 10^12 steps; INT64_MAX overflowed the bias correction into NaN on the next step.
+  if (t < 0 || t > 1'000'000'000'000) {
+    throw FormatError(prefix + ".step: out of range (" + std::to_string(t) + ")");
+  }
   for (std::size_t i = 0; i < params_.size(); ++i) {
     const std::string v = prefix + ".v." + params_[i].name;
     archive.check_finite<T>(prefix + ".m." + params_[i].name, m_[i].rows(), m_[i].cols());

@@ -2,6 +2,7 @@
 // losses and entropy coefficient, and save or load its whole state.
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "nn/archive.hpp"
@@ -15,6 +16,10 @@ struct UpdateMetrics {
   double coef = 0;       // alpha (SAC) or lambda (MDPO), the value used in this step
   double coef_loss = 0;  // 0 when the coefficient is fixed
   double entropy = 0;    // -mean(log pi) of the step's sample: the policy entropy estimate
+  bool all_finite() const {
+    return std::isfinite(actor_loss) && std::isfinite(critic_loss) && std::isfinite(coef) &&
+           std::isfinite(coef_loss) && std::isfinite(entropy);
+  }
 };
 
 class Agent {

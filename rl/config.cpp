@@ -25,6 +25,7 @@ struct Flag {
   std::function<std::string(const TrainConfig&)> get;
   bool is_switch = false;  // takes no value
   bool saved = true;       // written into config.json
+  bool is_text = false;    // a JSON string in config.json, even if it reads as a number
 };
 
 [[noreturn]] void bad_value(const std::string& flag, const std::string& what,
@@ -81,13 +82,13 @@ std::string fmt(double v) {
 #define MDPO_STR(field, flag, help)                                        \
   {                                                                        \
     flag, help, [](TrainConfig& c, const std::string& v) { c.field = v; }, \
-        [](const TrainConfig& c) { return c.field; }                       \
+        [](const TrainConfig& c) { return c.field; }, false, true, true    \
   }
 #define MDPO_ENUM(field, flag, help, ...)                                                       \
   {                                                                                             \
     flag, help,                                                                                 \
         [](TrainConfig& c, const std::string& v) { c.field = one_of(flag, v, {__VA_ARGS__}); }, \
-        [](const TrainConfig& c) { return c.field; }                                            \
+        [](const TrainConfig& c) { return c.field; }, false, true, true                         \
   }
 
 const std::vector<Flag>& flags() {
@@ -190,6 +191,30 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw UsageError(message);
 }
 
+// Well-formed UTF-8: each lead byte followed by its continuation bytes, no overlong forms or
+// surrogates (the rules nlohmann::json enforces when it writes a string).
+bool valid_utf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    const int n = b < 0x80           ? 0
+                  : (b >> 5) == 0x6  ? 1
+                  : (b >> 4) == 0xe  ? 2
+                  : (b >> 3) == 0x1e ? 3
+                                     : -1;
+    if (n < 0 || i + n >= s.size()) return false;
+    std::uint32_t cp = n == 0 ? b : b & (0x3f >> n);
+    for (int k = 1; k <= n; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if ((c >> 6) != 0x2) return false;
+      cp = cp << 6 | (c & 0x3f);
+    }
+    static constexpr std::uint32_t kMin[] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[n] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return false;
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return true;
+}
+
 }  // namespace
 
 TrainConfig parse_train_args(const std::vector<std::string>& args) {
@@ -239,6 +264,8 @@ nlohmann::json settings_json(const TrainConfig& c) {
     const double x = std::strtod(v.c_str(), &end);
     if (f.is_switch) {
       j[f.name] = v == "true";
+    } else if (f.is_text) {  // --run-dir 1e5 stays "1e5" (found by tests/fuzz/fuzz_flags)
+      j[f.name] = v;
     } else if (!v.empty() && !*end && v.find_first_not_of("0123456789-") == std::string::npos) {
       j[f.name] = std::stoll(v);
     } else if (!v.empty() && !*end) {
@@ -258,11 +285,17 @@ void apply_config_file(const std::string& path, TrainConfig& c) {
     throw UsageError("--config " + path + ": is a folder, not a JSON file");
   std::ifstream in(path);
   if (!in) throw UsageError("--config " + path + ": cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  apply_config_json(text.str(), "--config " + path, c);
+}
+
+void apply_config_json(const std::string& text, const std::string& origin, TrainConfig& c) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
-    throw UsageError("--config " + path + ": not valid JSON (" + e.what() + ")");
+    throw UsageError(origin + ": not valid JSON (" + e.what() + ")");
   }
   if (j.is_object() && j.contains("settings") && j["settings"].is_object()) {  // a run's
     if (j.contains("resume_changes") && j["resume_changes"].is_array()) {
@@ -273,31 +306,31 @@ void apply_config_file(const std::string& path, TrainConfig& c) {
     }
     j = j["settings"];
   }
-  if (!j.is_object())
-    throw UsageError("--config " + path + ": expected a JSON object of flag names to values");
+  if (!j.is_object()) throw UsageError(origin + ": expected a JSON object of flag names to values");
   for (const auto& [key, value] : j.items()) {
     const Flag* flag = nullptr;
     for (const Flag& f : flags()) {
       if (key == f.name) flag = &f;
     }
-    if (!flag) throw UsageError("--config " + path + ": unknown key '" + key + "'");
+    if (!flag) throw UsageError(origin + ": unknown key '" + key + "'");
     std::string v;
     if (value.is_string()) {
       v = value.get<std::string>();
     } else if (value.is_boolean()) {
       v = value.get<bool>() ? "true" : "false";
+    } else if (value.is_number_unsigned()) {
+      v = std::to_string(value.get<std::uint64_t>());  // read as the flag reads it: range-checked
     } else if (value.is_number_integer()) {
       v = std::to_string(value.get<std::int64_t>());
     } else if (value.is_number()) {
       v = fmt(value.get<double>());
     } else {
-      throw UsageError("--config " + path + ": key '" + key +
-                       "' needs a string, number or boolean");
+      throw UsageError(origin + ": key '" + key + "' needs a string, number or boolean");
     }
     try {
       flag->set(c, v);
     } catch (const UsageError& e) {
-      throw UsageError("--config " + path + ": " + e.what());
+      throw UsageError(origin + ": " + e.what());
     }
   }
 }
@@ -338,6 +371,10 @@ void check_resume_changes(const TrainConfig& saved, TrainConfig& now) {
 }
 
 void finalize(TrainConfig& c) {
+  // config.json is JSON, so every setting must be text it can hold (found by tests/fuzz).
+  for (const Flag& f : flags()) {
+    require(valid_utf8(f.get(c)), "--" + std::string(f.name) + ": not valid UTF-8");
+  }
   require(c.total_timesteps > 0, "--total-timesteps: must be positive");
   require(c.learning_starts >= 0, "--learning-starts: must not be negative");
   require(c.buffer_size > 0, "--buffer-size: must be positive");

@@ -64,8 +64,10 @@ struct TrainConfig {
 TrainConfig parse_train_args(const std::vector<std::string>& args);
 std::string train_help();
 
-// Reads a JSON object of flag names (without --) to values into c.
+// Reads a JSON object of flag names (without --) to values into c. The second form reads the
+// text itself; origin starts every error message ("--config FILE").
 void apply_config_file(const std::string& path, TrainConfig& c);
+void apply_config_json(const std::string& text, const std::string& origin, TrainConfig& c);
 // Every effective setting as JSON.
 std::string config_json(const TrainConfig& c);
 

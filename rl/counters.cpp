@@ -53,7 +53,8 @@ void Counters::load(const nn::TensorArchive& a, std::int64_t total, std::int64_t
                   in(k.evals, 0, k.step / eval_freq + 1) && in(k.episode_length, 0, k.step) &&
                   in(k.win_episodes, 0, k.episodes) && in(k.win_updates, 0, k.updates) &&
                   std::isfinite(k.episode_return) && std::isfinite(k.win_return_sum) &&
-                  std::isfinite(k.win_length_sum);
+                  std::isfinite(k.win_length_sum) && !std::isinf(k.win_last_return) &&
+                  k.win_metrics.all_finite();
   if (!ok) {
     throw nn::FormatError("checkpoint: counters out of range (step " + std::to_string(k.step) +
                           " of " + std::to_string(total) + ", episodes " +

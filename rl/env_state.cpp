@@ -1,5 +1,6 @@
 #include "rl/env_state.hpp"
 
+#include <limits>
 #include <vector>
 
 namespace mdpo::rl {
@@ -9,8 +10,11 @@ using ad::Matrix;
 
 namespace {
 
+// Every quantity of a saved env state is finite (a crafted infinity in env.before ran on to a
+// NaN loss seven steps later; scripts/robustness).
 std::vector<double> vec(const nn::TensorArchive& a, const std::string& name) {
   const auto [rows, cols] = a.shape(name);
+  a.check_finite<double>(name, rows, cols);
   Matrix<double> m(rows, cols);
   a.get(name, m);
   return {m.data(), m.data() + m.size()};
@@ -45,7 +49,11 @@ env::EnvState load_env_state(const nn::TensorArchive& a, const std::string& p) {
   s.qacc_warmstart = vec(a, p + ".qacc_warmstart");
   const std::vector<double> t = vec(a, p + ".time");
   s.time = t.empty() ? 0 : t[0];
-  s.steps = static_cast<int>(a.get_int(p + ".steps"));
+  const std::int64_t steps = a.get_int(p + ".steps");
+  if (steps < 0 || steps > std::numeric_limits<int>::max()) {
+    throw nn::FormatError("checkpoint: " + p + ".steps out of range");
+  }
+  s.steps = static_cast<int>(steps);
   s.rng = a.get_string(p + ".rng");
   s.obs = vec(a, p + ".obs");
   const std::vector<double> before = vec(a, p + ".before");

@@ -51,6 +51,11 @@ int train(const std::vector<std::string>& args) {
   mdpo::rl::TrainConfig c = mdpo::rl::parse_train_args(args);
   if (c.resume) {
     if (c.run_dir.empty()) throw UsageError("--resume: needs --run-dir");
+    if (!std::filesystem::exists(c.run_dir + "/config.json")) {
+      throw UsageError("--resume: " + c.run_dir +
+                       " has no config.json (stopped before it started): start it again with "
+                       "its flags, without --resume");
+    }
     const std::vector<std::string> saved_only = {"--config", c.run_dir + "/config.json"};
     std::vector<std::string> with_saved = saved_only;
     with_saved.insert(with_saved.end(), args.begin(), args.end());

@@ -98,12 +98,16 @@ class Mdpo final : public Agent {
   }
 
   void load(const nn::TensorArchive& a) override {
+    a.check_finite<float>("log_lambda", 1, 1);
     nn::load_parameters(a, "", policy_.parameters());
     nn::load_parameters(a, "old.", old_policy_.parameters());
     nn::load_parameters(a, "", value_params());
     nn::load_parameters(a, "target.", v_target_.parameters());
     a.get("log_lambda", log_lambda_.value);
     grad_steps_ = a.get_int("mdpo.grad_steps");
+    if (grad_steps_ < 0 || grad_steps_ > 1'000'000'000'000) {
+      throw nn::FormatError("checkpoint: mdpo.grad_steps out of range");
+    }
     actor_opt_.load(a, "actor_opt");
     critic_opt_.load(a, "critic_opt");
     lambda_opt_.load(a, "lambda_opt");

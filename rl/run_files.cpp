@@ -134,12 +134,42 @@ void put_policy_meta(nn::TensorArchive& a, const TrainConfig& c, Index obs_dim, 
 
 void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string& env_id) {
   env_id = a.get_string("meta.env");
+  const std::string algo = a.get_string("meta.algo");
+  if (algo != "sac" && algo != "mdpo" && algo != "mdpo-auto") {
+    throw nn::FormatError("policy: unknown algorithm '" + algo + "' in meta.algo");
+  }
+  const std::int64_t obs_dim = a.get_int("meta.obs_dim"), act_dim = a.get_int("meta.act_dim");
+  if (obs_dim < 1 || obs_dim > 100000 || act_dim < 1 || act_dim > 100000) {
+    throw nn::FormatError("policy: impossible sizes in meta (obs_dim " + std::to_string(obs_dim) +
+                          ", act_dim " + std::to_string(act_dim) + ")");
+  }
   TrainConfig c;
   c.algo = "sac";  // only the network settings matter here
   c.hidden = a.get_string("meta.hidden");
   c.log_std_bound = a.get_string("meta.log_std_bound");
-  const AgentConfig ac = agent_config(c, a.get_int("meta.obs_dim"), a.get_int("meta.act_dim"));
-  pc = PolicyConfig{ac.obs_dim, ac.act_dim, ac.hidden, ac.log_std_bound};
+  if (c.log_std_bound != "clamp" && c.log_std_bound != "tanh") {
+    throw nn::FormatError("policy: unknown log-std bound '" + c.log_std_bound + "' in meta");
+  }
+  try {
+    const AgentConfig ac = agent_config(c, obs_dim, act_dim);
+    pc = PolicyConfig{ac.obs_dim, ac.act_dim, ac.hidden, ac.log_std_bound};
+  } catch (const UsageError& e) {
+    throw nn::FormatError(std::string("policy: bad network settings in meta: ") + e.what());
+  }
+}
+
+void check_policy_meta(const nn::TensorArchive& a, const TrainConfig& c, Index obs_dim,
+                       Index act_dim) {
+  nn::TensorArchive want;
+  put_policy_meta(want, c, obs_dim, act_dim);
+  for (const std::string& key : want.names()) {
+    const bool same = want.shape(key).second == 1 && a.contains(key) &&
+                      (key == "meta.obs_dim" || key == "meta.act_dim"
+                           ? a.get_int(key) == want.get_int(key)
+                           : a.get_string(key) == want.get_string(key));
+    if (!same)
+      throw nn::FormatError("checkpoint: " + key + " does not match the run's config.json");
+  }
 }
 
 }  // namespace mdpo::rl

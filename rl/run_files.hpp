@@ -52,5 +52,8 @@ class RunFiles {
 // The policy's sizes and settings, stored beside its parameters so `mdpo eval` can rebuild it.
 void put_policy_meta(nn::TensorArchive& a, const TrainConfig& c, Index obs_dim, Index act_dim);
 void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string& env_id);
+// FormatError unless a checkpoint's meta.* entries are those of this run (config and sizes).
+void check_policy_meta(const nn::TensorArchive& a, const TrainConfig& c, Index obs_dim,
+                       Index act_dim);
 
 }  // namespace mdpo::rl

@@ -90,6 +90,7 @@ class Sac final : public Agent {
   }
 
   void load(const nn::TensorArchive& a) override {
+    a.check_finite<float>("log_alpha", 1, 1);
     // Every check first (load_parameters and Adam::load check before they assign), so a bad
     // file fails before the first assignment.
     nn::load_parameters(a, "", policy_.parameters());

@@ -303,16 +303,21 @@ class Trainer {
 
   void resume() {
     nn::TensorArchive a = files_.load_checkpoint();
+    check_policy_meta(a, c_, env_->obs_dim(), env_->act_dim());
     agent_->load(a);
     buffer_.load(a, "replay");
     env_->restore(load_env_state(a, "env"));
     for (auto [name, rng] : rngs()) rng->set_state(load_rng(a, std::string("rng.") + name));
     k_.load(a, c_.total_timesteps, c_.eval_freq);
+    if (a.get_int("env.steps") > k_.step) {
+      throw nn::FormatError("checkpoint: env.steps exceeds the run's step");
+    }
     Matrix<double> o(1, env_->obs_dim());
     a.get("obs", o);
     if (!o.allFinite()) throw nn::FormatError("checkpoint: the observation holds NaN or infinity");
     obs_.assign(o.data(), o.data() + o.size());
     Matrix<double> last(1, k_.evals > 0 ? c_.eval_episodes : 0);
+    a.check_finite<double>("last_eval", last.rows(), last.cols());
     a.get("last_eval", last);
     last_eval_.assign(last.data(), last.data() + last.size());
     Matrix<double> time(1, 1);

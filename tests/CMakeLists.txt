@@ -46,6 +46,8 @@ target_link_libraries(rl_tests PRIVATE mdpo::rl doctest::doctest)
 mdpo_discover_tests(rl_tests)
 add_test(NAME "mdpo: bad input gets a one-line error and exit status 2"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_cli.sh $<TARGET_FILE:mdpo>)
+add_test(NAME "robustness: kills, signals, damaged and crafted files, bad input (scripts/robustness --quick)"
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/robustness --quick --mdpo $<TARGET_FILE:mdpo>)
 add_test(NAME "mdpo: starts the best variant for this CPU found beside it (x86-64-v4, v3)"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_dispatch.sh $<TARGET_FILE:mdpo>)
 add_test(NAME "train: resumed after SIGKILL or SIGINT, a run writes the same CSVs"

@@ -101,6 +101,14 @@ TEST_CASE("config: every bad flag or value is one clear line") {
   CHECK(error_of({"--hidden", "256,,x"}) == "--hidden: expected an integer, got ''");
   CHECK(error_of({"--threads", "0"}) == "--threads: must be in [1, 1024]");
   CHECK(error_of({"--resume=maybe"}) == "--resume: expected one of true, false, got 'maybe'");
+  CHECK(error_of({"--precision", "fp16"}) == "--precision: expected one of fp32, bf16, got 'fp16'");
+  // config.json could not hold these (found by tests/fuzz/fuzz_flags).
+  CHECK(error_of({"--env", "Hoppe\xd2-v4"}) == "--env: not valid UTF-8");
+  CHECK(error_of({"--run-dir", "runs/\xc0\xaf"}) == "--run-dir: not valid UTF-8");      // overlong
+  CHECK(error_of({"--run-dir", "runs/\xed\xa0\x80"}) == "--run-dir: not valid UTF-8");  // surrogate
+  CHECK(error_of({"--run-dir", "runs/\xe2\x82"}) == "--run-dir: not valid UTF-8");      // cut short
+  CHECK(error_of({"--run-dir", "runs/caf\xc3\xa9-\xf0\x9f\x90\x8d", "--gamma", "2"}) ==
+        "--gamma: must be in (0, 1]");  // valid UTF-8 passes
 }
 
 TEST_CASE("config: a JSON file of the same keys, flags override it, bad files are one line") {
@@ -126,6 +134,13 @@ TEST_CASE("config: config.json round-trips through --config, and --help lists ev
   const std::string path = write_temp("run_config.json", config_json(c));
   TrainConfig back = parse({"--config", path});
   CHECK(config_json(back) == config_json(c));
+  // Text settings stay text, even when they read as numbers (tests/fuzz/fuzz_flags found a
+  // --run-dir or --env of digits that config.json's writer took for an int64 and overflowed).
+  for (const char* dir : {"1e5", "007", "-444444444444444444442"}) {
+    TrainConfig n = parse({"--run-dir", dir});
+    TrainConfig n_back = parse({"--config", write_temp("text.json", config_json(n))});
+    CHECK(n_back.run_dir == dir);
+  }
   const std::string help = train_help();
   for (const char* flag : {"--algo",
                            "--env",
