@@ -122,6 +122,9 @@ const std::vector<Flag>& flags() {
       MDPO_NUM(bregman_step, "bregman-step", "Bregman step size c = 1/t_k"),
       MDPO_INT(old_policy_interval, "old-policy-interval",
                "m: gradient steps between copies of pi into pi_k"),
+      MDPO_NUM(policy_reg, "policy-reg",
+               "MDPO's weight of the regularizer mean(mu^2) + mean(log_std^2) in the policy loss "
+               "(the released code's 1e-3; 0: none)"),
       MDPO_ENUM(preset, "preset",
                 "none, or mdpo-auto-released (the released MDPO-Auto code's settings)", "none",
                 "mdpo-auto-released"),
@@ -412,9 +415,11 @@ void finalize(TrainConfig& c) {
           "--tsallis-q: needs --bregman tsallis (kl is q = 1)");
   require(c.algo != "sac" || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
                               c.bregman_step == defaults.bregman_step &&
-                              c.old_policy_interval == defaults.old_policy_interval),
-          "--bregman, --tsallis-q, --bregman-step, --old-policy-interval: MDPO's settings, not "
-          "SAC's");
+                              c.old_policy_interval == defaults.old_policy_interval &&
+                              c.policy_reg == defaults.policy_reg),
+          "--bregman, --tsallis-q, --bregman-step, --old-policy-interval, --policy-reg: MDPO's "
+          "settings, not SAC's");
+  require(c.policy_reg >= 0, "--policy-reg: must not be negative");
   if (c.algo == "sac") {
     parse_coef("alpha", c.alpha);
   } else {
@@ -469,6 +474,7 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   }
   a.coef_loss_form = c.coef_loss == "direct" ? CoefLossForm::kDirect : CoefLossForm::kLog;
   a.bregman_step = c.bregman_step;
+  a.policy_reg = c.policy_reg;
   a.tsallis_q = c.bregman == "tsallis" ? c.tsallis_q : 1.0;
   a.old_term_scale = c.old_term_scale >= 0 ? c.old_term_scale : a.tsallis_q;
   a.old_policy_interval = static_cast<int>(c.old_policy_interval);

@@ -35,7 +35,8 @@ struct TrainConfig {
   double tsallis_q = 2.0;      // q with --bregman tsallis
   double bregman_step = 0.4;   // c = 1/t_k
   std::int64_t old_policy_interval = 1000;  // m
-  std::string preset = "none";              // none | mdpo-auto-released
+  double policy_reg = 1e-3;  // MDPO: weight of mean(mu^2) + mean(log_std^2) (the released code's)
+  std::string preset = "none";  // none | mdpo-auto-released
   std::int64_t threads = 1;
   std::string precision = "fp32";  // fp32 | bf16 (the matrix products' inputs)
   std::string run_dir;             // default runs/{env}__{algo}__{seed}__{time}
