@@ -18,11 +18,12 @@ using mdpo::ad::Index;
 using Mat = mdpo::ad::Matrix<float>;
 constexpr Index kObs = 17, kAct = 6, kHidden = 256, kBatch = 256;
 
-mdpo::rl::ReplayBuffer filled_buffer() {
-  mdpo::rl::ReplayBuffer buffer(100000, kObs, kAct);
+// A replay buffer of 100k random transitions of these sizes.
+mdpo::rl::ReplayBuffer filled_buffer(Index obs_dim, Index act_dim) {
+  mdpo::rl::ReplayBuffer buffer(100000, obs_dim, act_dim);
   mdpo::nn::Rng rng(1);
-  std::vector<double> obs(kObs), next(kObs);
-  std::vector<float> act(kAct);
+  std::vector<double> obs(static_cast<std::size_t>(obs_dim)), next(obs.size());
+  std::vector<float> act(static_cast<std::size_t>(act_dim));
   for (int k = 0; k < 100000; ++k) {
     for (double& o : obs) o = rng.normal();
     for (double& o : next) o = rng.normal();
@@ -32,22 +33,30 @@ mdpo::rl::ReplayBuffer filled_buffer() {
   return buffer;
 }
 
-void run_updates(benchmark::State& state, bool sac) {
-  mdpo::ad::set_threads(static_cast<int>(state.range(0)));
-  static const mdpo::rl::ReplayBuffer buffer = filled_buffer();
+void run_updates(benchmark::State& state, bool sac, Index obs_dim = kObs, Index act_dim = kAct,
+                 Index hidden = kHidden, Index batch_size = kBatch, int threads = -1) {
+  mdpo::ad::set_threads(threads > 0 ? threads : static_cast<int>(state.range(0)));
+  const mdpo::rl::ReplayBuffer buffer = filled_buffer(obs_dim, act_dim);
   mdpo::rl::AgentConfig c;
-  c.obs_dim = kObs;
-  c.act_dim = kAct;
+  c.obs_dim = obs_dim;
+  c.act_dim = act_dim;
+  c.hidden = {hidden, hidden};
   auto agent = sac ? mdpo::rl::make_sac(c, 0) : mdpo::rl::make_mdpo(c, 0);
   mdpo::nn::Rng rng(2);
   mdpo::rl::Batch<float> batch;
-  Mat eps(kBatch, kAct), eps_next(kBatch, kAct);
+  Mat eps(batch_size, act_dim), eps_next(batch_size, act_dim);
   for (auto _ : state) {
-    buffer.sample(rng, kBatch, false, batch);
+    buffer.sample(rng, batch_size, false, batch);
     rng.fill_normal(eps);
     rng.fill_normal(eps_next);
     benchmark::DoNotOptimize(agent->update(batch, eps, eps_next));
   }
+}
+
+// One SAC update on 1 thread at other sizes: args obs, action, hidden, batch (bench/scaling
+// runs the same grid in PyTorch).
+void BM_SacUpdateSized(benchmark::State& state) {
+  run_updates(state, true, state.range(0), state.range(1), state.range(2), state.range(3), 1);
 }
 
 void BM_SacUpdate(benchmark::State& state) { run_updates(state, true); }
@@ -259,6 +268,14 @@ BENCHMARK(BM_SacGemmRooflineEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond
 BENCHMARK(BM_SacUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacUpdateSized)
+    ->Args({17, 6, 64, 256})
+    ->Args({17, 6, 256, 256})
+    ->Args({17, 6, 1024, 256})
+    ->Args({17, 6, 256, 64})
+    ->Args({17, 6, 256, 1024})
+    ->Args({376, 17, 256, 256})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdpoAutoGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdpoAutoUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdpoAutoUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);

@@ -16,7 +16,8 @@ import time
 import torch
 from torch import nn
 
-OBS, ACT, HIDDEN, BATCH = 17, 6, 256, 256
+# Other sizes for bench/scaling: SIZES=obs,action,hidden,batch in the environment.
+OBS, ACT, HIDDEN, BATCH = (int(x) for x in os.environ.get("SIZES", "17,6,256,256").split(","))
 LOG_STD_MIN, LOG_STD_MAX = -20.0, 2.0
 
 
