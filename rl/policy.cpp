@@ -100,38 +100,10 @@ Var<T> squashed_log_prob_dims(Var<T> u, const PolicyDist<T>& dist) {
   return ad::tanh_gaussian_log_prob(u, dist.mu, dist.log_std);
 }
 
-template <class T>
-Matrix<T> scale_action(const Matrix<T>& a, const Matrix<T>& low, const Matrix<T>& high) {
-  Matrix<T> out(a.rows(), a.cols());
-  for (Index i = 0; i < a.rows(); ++i) {
-    for (Index j = 0; j < a.cols(); ++j) out(i, j) = T(to_bounds(a(i, j), low(0, j), high(0, j)));
-  }
-  return out;
-}
-
-template <class T>
-Matrix<T> unscale_action(const Matrix<T>& env_action, const Matrix<T>& low, const Matrix<T>& high) {
-  Matrix<T> out(env_action.rows(), env_action.cols());
-  for (Index i = 0; i < out.rows(); ++i) {
-    for (Index j = 0; j < out.cols(); ++j) {
-      out(i, j) = T(from_bounds(env_action(i, j), low(0, j), high(0, j)));
-    }
-  }
-  return out;
-}
-
 template class TanhGaussianPolicy<float>;
 template class TanhGaussianPolicy<double>;
 template Var<float> squashed_log_prob_dims(Var<float>, const PolicyDist<float>&);
 template Var<double> squashed_log_prob_dims(Var<double>, const PolicyDist<double>&);
-template Matrix<float> scale_action(const Matrix<float>&, const Matrix<float>&,
-                                    const Matrix<float>&);
-template Matrix<double> scale_action(const Matrix<double>&, const Matrix<double>&,
-                                     const Matrix<double>&);
-template Matrix<float> unscale_action(const Matrix<float>&, const Matrix<float>&,
-                                      const Matrix<float>&);
-template Matrix<double> unscale_action(const Matrix<double>&, const Matrix<double>&,
-                                       const Matrix<double>&);
 
 void policy_action(TanhGaussianPolicy<float>& policy, Tape<float>& t, const Matrix<float>& obs,
                    const Matrix<float>& eps, bool deterministic, Matrix<float>& action) {

@@ -88,10 +88,6 @@ inline double to_bounds(double a, double low, double high) {
 inline double from_bounds(double x, double low, double high) {
   return 2.0 * (x - low) / (high - low) - 1.0;
 }
-template <class T>
-Matrix<T> scale_action(const Matrix<T>& a, const Matrix<T>& low, const Matrix<T>& high);
-template <class T>
-Matrix<T> unscale_action(const Matrix<T>& env_action, const Matrix<T>& low, const Matrix<T>& high);
 
 extern template class TanhGaussianPolicy<float>;
 extern template class TanhGaussianPolicy<double>;

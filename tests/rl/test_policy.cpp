@@ -103,18 +103,19 @@ TEST_CASE("policy: log_std bounds, clamp [-20, 2] or tanh-squashed into [-5, 2]"
 }
 
 TEST_CASE("policy: action scaling round-trips for +-1, +-0.4 and [-3, 3] bounds") {
-  M a = ad::random_matrix(4, 3, 5);
-  a(0, 0) = -1;
-  a(1, 0) = 1;
-  M low(1, 3), high(1, 3);
-  low << -1, -0.4, -3;
-  high << 1, 0.4, 3;
-  M env = scale_action<double>(a, low, high);
-  CHECK(env(0, 0) == -1);
-  CHECK(env(1, 0) == 1);
-  CHECK(env.col(1).cwiseAbs().maxCoeff() <= 0.4);
-  CHECK(env.col(2).isApprox(3 * a.col(2)));
-  CHECK(unscale_action<double>(env, low, high).isApprox(a));
+  const double low[] = {-1, -0.4, -3}, high[] = {1, 0.4, 3};
+  for (int j = 0; j < 3; ++j) {
+    CHECK(to_bounds(-1, low[j], high[j]) == low[j]);  // the ends map to the ends exactly
+    CHECK(to_bounds(1, low[j], high[j]) == high[j]);
+    CHECK(to_bounds(0, low[j], high[j]) == 0);
+    for (double a : {-0.9, -0.25, 0.3, 0.77}) {
+      const double x = to_bounds(a, low[j], high[j]);
+      CHECK(x == doctest::Approx(a * high[j]));  // symmetric bounds: a linear scale
+      CHECK(from_bounds(x, low[j], high[j]) == doctest::Approx(a));
+    }
+  }
+  CHECK(to_bounds(0, 1, 3) == 2);  // an asymmetric range: its midpoint
+  CHECK(from_bounds(3, 1, 3) == 1);
 }
 
 TEST_CASE("policy: wrong observation or noise shapes are errors") {
