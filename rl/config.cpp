@@ -136,6 +136,8 @@ const std::vector<Flag>& flags() {
       MDPO_STR(run_dir, "run-dir", "output folder (default runs/{env}__{algo}__{seed}__{time})"),
       MDPO_INT(eval_freq, "eval-freq", "env steps between evaluations"),
       MDPO_INT(eval_episodes, "eval-episodes", "deterministic episodes per evaluation"),
+      MDPO_STR(stop_at_return, "stop-at-return",
+               "end the run at the first evaluation whose mean return reaches this (none: never)"),
       MDPO_INT(checkpoint_freq, "checkpoint-freq", "env steps between checkpoints"),
       MDPO_INT(log_freq, "log-freq", "env steps between rows of progress.csv"),
       {"resume", "continue the run in --run-dir from its latest checkpoint",
@@ -401,6 +403,7 @@ void finalize(TrainConfig& c) {
           "--old-policy-interval: must be at most 2000000000");
   require(c.batch_size <= c.buffer_size, "--batch-size: must not exceed --buffer-size");
   require(c.pause_at >= 0, "--pause-at: must not be negative");
+  if (c.stop_at_return != "none") to_double("stop-at-return", c.stop_at_return);
   require(c.tsallis_q >= 1 && c.tsallis_q <= 2, "--tsallis-q: must be in [1, 2]");
   for (const Index h : parse_hidden(c.hidden)) {
     require(h <= 100'000, "--hidden: layer sizes must be at most 100000");

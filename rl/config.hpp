@@ -42,6 +42,9 @@ struct TrainConfig {
   std::string run_dir;             // default runs/{env}__{algo}__{seed}__{time}
   std::int64_t eval_freq = 5000;
   std::int64_t eval_episodes = 10;
+  // End the run (finished, policy.bin written) at the first evaluation whose mean return reaches
+  // this: SB3's StopTrainingOnRewardThreshold. "none": train for total_timesteps.
+  std::string stop_at_return = "none";
   std::int64_t checkpoint_freq = 50'000;
   std::int64_t log_freq = 1000;
   bool resume = false;

@@ -104,11 +104,18 @@ class Trainer {
     TrainResult result{c_.run_dir, last_eval_, false};
     const bool pausing = c_.pause_at > 0 && c_.pause_at < c_.total_timesteps;
     const std::int64_t stop_at = pausing ? c_.pause_at : c_.total_timesteps;
+    bool reached = false;  // --stop-at-return: the run is finished
     while (k_.step < stop_at) {
       env_step();
       if (k_.step > c_.learning_starts) update();
       if (k_.step % c_.log_freq == 0) log_row();
       if (k_.step % c_.eval_freq == 0) evaluation();
+      if (reached_return()) {
+        reached = true;
+        log_ << "\nthe evaluation at step " << k_.step << " reached --stop-at-return "
+             << c_.stop_at_return << "; the run ends here\n";
+        break;
+      }
       if (k_.step % c_.checkpoint_freq == 0) checkpoint();
       if (g_stop_signal) {
         checkpoint();
@@ -120,7 +127,7 @@ class Trainer {
       }
     }
     result.step = k_.step;
-    if (!result.interrupted && pausing) {
+    if (!result.interrupted && pausing && !reached) {
       checkpoint();
       log_ << "\npaused at step " << k_.step << " (--pause-at " << c_.pause_at
            << "); checkpoint written, continue with --resume\n";
@@ -276,6 +283,14 @@ class Trainer {
     last_eval_ = evaluate(*agent_, *eval_env_, static_cast<int>(c_.eval_episodes), seed);
     ++k_.evals;
     files_.append_eval(k_.step, last_eval_);
+  }
+
+  // Whether the latest evaluation, just made, reached --stop-at-return.
+  bool reached_return() const {
+    if (c_.stop_at_return == "none" || k_.step % c_.eval_freq != 0 || last_eval_.empty()) {
+      return false;
+    }
+    return mean(last_eval_) >= std::stod(c_.stop_at_return);
   }
 
   // The loop's random streams, by their names in the checkpoint.

@@ -1,6 +1,7 @@
 // End to end: determinism of whole runs, exact resume, and that SAC and MDPO-Auto learn.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -144,6 +145,23 @@ TEST_CASE("train: --precision bf16 runs are deterministic and differ from fp32 o
     CHECK(csv_without(a + "/eval.csv", 0) == csv_without(b + "/eval.csv", 0));
     CHECK(pa != csv_without(f + "/progress.csv", 2));  // the bf16 products did run
     for (const std::string& dir : {a, b, f}) fs::remove_all(dir);
+  }
+}
+
+TEST_CASE("train: --stop-at-return ends the run, finished, at the first evaluation reaching it") {
+  for (const char* threshold : {"-1e9", "1e9"}) {  // reached at once; never reached
+    INFO(threshold);
+    const std::string d = temp_dir("stop_at_return");
+    TrainConfig c = small("sac", d, 1200);
+    c.stop_at_return = threshold;
+    const TrainResult r = train(c, quiet);
+    const bool reached = std::string(threshold) == "-1e9";
+    CHECK(r.step == (reached ? 400 : 1200));  // evaluations every 400 steps
+    std::ifstream eval(d + "/eval.csv");
+    const std::string csv((std::istreambuf_iterator<char>(eval)), {});
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == (reached ? 2 : 4));  // header + rows
+    CHECK(fs::exists(d + "/policy.bin"));
+    fs::remove_all(d);
   }
 }
 
@@ -291,36 +309,71 @@ TEST_CASE("train: a loss that turns NaN or infinite stops the run at once, namin
   fs::remove_all(dir);
 }
 
-// The best evaluation return of a 20,000-step InvertedPendulum-v4 run with default networks.
-double best_eval(const std::string& algo) {
-  const std::string dir = temp_dir("learn_" + algo);
-  TrainConfig c = parse_train_args({"--algo", algo, "--env", "InvertedPendulum-v4",
-                                    "--total-timesteps", "20000", "--learning-starts", "1000",
-                                    "--eval-freq", "2000", "--eval-episodes", "5", "--buffer-size",
-                                    "100000", "--seed", "0", "--run-dir", dir});
+// The step of the first evaluation (every 2,000 steps, 5 episodes) of an InvertedPendulum-v4 run
+// with default networks whose mean return reaches 900, within `budget` steps; -1 if none does.
+// The run ends there (--stop-at-return), so a seed that learns early costs less.
+std::int64_t steps_to_900(const std::vector<std::string>& algo, std::uint64_t seed,
+                          std::int64_t budget) {
+  const std::string dir = temp_dir("learn_" + algo[1] + "_" + std::to_string(seed));
+  std::vector<std::string> args = {"--env",
+                                   "InvertedPendulum-v4",
+                                   "--total-timesteps",
+                                   std::to_string(budget),
+                                   "--learning-starts",
+                                   "1000",
+                                   "--eval-freq",
+                                   "2000",
+                                   "--eval-episodes",
+                                   "5",
+                                   "--buffer-size",
+                                   "100000",
+                                   "--stop-at-return",
+                                   "900",
+                                   "--seed",
+                                   std::to_string(seed),
+                                   "--run-dir",
+                                   dir};
+  args.insert(args.begin(), algo.begin(), algo.end());
+  TrainConfig c = parse_train_args(args);
   finalize(c);
   train(c, quiet);
   std::ifstream in(dir + "/eval.csv");
   std::string line;
   std::getline(in, line);
-  double best = 0;
-  while (std::getline(in, line)) {
+  std::int64_t reached = -1;
+  while (reached < 0 && std::getline(in, line)) {
     std::stringstream s(line);
     std::string step, mean;
     std::getline(s, step, ',');
     std::getline(s, mean, ',');
-    best = std::max(best, std::stod(mean));
+    if (std::stod(mean) >= 900) reached = std::stoll(step);
   }
   fs::remove_all(dir);
-  return best;
+  return reached;
 }
 
-TEST_CASE("learning: SAC reaches 900 on InvertedPendulum-v4 within 20,000 steps") {
-  CHECK(best_eval("sac") >= 900);
+// How many of seeds 0-4 reach 900 within the budget; each seed's step goes into the log.
+int seeds_reaching_900(const std::vector<std::string>& algo, std::int64_t budget) {
+  int n = 0;
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    const std::int64_t step = steps_to_900(algo, seed, budget);
+    const std::string what = step < 0 ? "not reached" : "900 at step " + std::to_string(step);
+    MESSAGE(algo[1] << " seed " << seed << ": " << what);
+    n += step > 0;
+  }
+  return n;
 }
 
-TEST_CASE("learning: MDPO-Auto reaches 900 on InvertedPendulum-v4 within 20,000 steps") {
-  CHECK(best_eval("mdpo-auto") >= 900);
+// Budgets from examples/sweeps/pendulum.json (5 seeds, default networks; issue 14's note): SAC
+// and MDPO with a fixed lambda reached 900 between 12k and 16k steps on every seed.
+TEST_CASE("learning: SAC reaches 900 on InvertedPendulum-v4 within 20,000 steps on 5 of 5 seeds") {
+  CHECK(seeds_reaching_900({"--algo", "sac"}, 20000) == 5);
+}
+
+TEST_CASE(
+    "learning: MDPO (KL, lambda 0.2) reaches 900 on InvertedPendulum-v4 within 20,000 steps on 5 "
+    "of 5 seeds") {
+  CHECK(seeds_reaching_900({"--algo", "mdpo", "--lambda", "0.2"}, 20000) == 5);
 }
 
 }  // namespace
