@@ -58,6 +58,11 @@ void run_updates(benchmark::State& state, bool sac, Index obs_dim = kObs, Index 
 void BM_SacUpdateSized(benchmark::State& state) {
   run_updates(state, true, state.range(0), state.range(1), state.range(2), state.range(3), 1);
 }
+void BM_SacUpdateSizedEigen(benchmark::State& state) {
+  mdpo::ad::set_fast_gemm(false);
+  BM_SacUpdateSized(state);
+  mdpo::ad::set_fast_gemm(true);
+}
 
 void BM_SacUpdate(benchmark::State& state) { run_updates(state, true); }
 void BM_MdpoAutoUpdate(benchmark::State& state) { run_updates(state, false); }
@@ -273,6 +278,11 @@ BENCHMARK(BM_SacUpdateSized)
     ->Args({17, 6, 256, 256})
     ->Args({17, 6, 1024, 256})
     ->Args({17, 6, 256, 64})
+    ->Args({17, 6, 256, 1024})
+    ->Args({376, 17, 256, 256})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacUpdateSizedEigen)
+    ->Args({17, 6, 1024, 256})
     ->Args({17, 6, 256, 1024})
     ->Args({376, 17, 256, 256})
     ->Unit(benchmark::kMillisecond);
