@@ -41,16 +41,17 @@ case ${1:-} in
     jobs=${2:-$(nproc)}
     cd "$P/src"
     # Stage 1 to 300k, its figures, then stage 2 to the full budget, all in one process group.
+    # setsid starts a new session, which a kernel with sched_autogroup gives a CPU share of its
+    # own whatever the processes' nice value (measured: runs at nice 19 took 67% of a core each
+    # beside a build at nice 0 that got 14%), so the session's autogroup is niced too, from
+    # inside it (written from here, it could still be this shell's).
     MDPO=$P/build/rl/mdpo setsid nice -n 19 bash -c "
+      echo 19 > /proc/self/autogroup 2> /dev/null || true
       scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs --until $stage1 &&
       scripts/aggregate '$P/sweep' --until $stage1 --out '$P/figures_300k' \
         --budgets 100000,200000,300000 &&
       scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs" >> "$P/run.log" 2>&1 &
     echo $! > "$P/pgid"  # setsid makes the child a group leader: its pid is the group's id
-    # setsid also starts a new session, which a kernel with sched_autogroup gives a CPU share of
-    # its own whatever the processes' nice value (measured: the runs at nice 19 took 67% of a core
-    # each beside a build at nice 0 that got 14%). Nice the autogroup too, so the runs yield.
-    echo 19 > "/proc/$!/autogroup" 2> /dev/null || true
     echo "run_paper.sh: running in $P (process group $!, $jobs jobs); log $P/run.log"
     ;;
   stop)
