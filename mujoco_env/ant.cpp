@@ -28,23 +28,6 @@ class Ant final : public MujocoEnv {
         contact_forces_(contact_forces),
         torso_(mj_name2id(model(), mjOBJ_BODY, "torso")) {}
 
- protected:
-  void reset_noise(double* qpos, double* qvel) override {
-    add_uniform_normal_noise(qpos, qvel, kNoise);
-  }
-
-  void observe(std::vector<double>& obs) override {
-    const mjModel* m = model();
-    const mjData* d = data();
-    double* out = positions_and_velocities(m, d, obs, 2);
-    if (contact_forces_) {
-      copy_clipped(d->cfrc_ext, 6 * m->nbody, -kContactForceBound, kContactForceBound, out);
-    }
-  }
-
-  double pre_step() const override { return data()->xpos[3 * torso_]; }
-
- public:
   StepResult evaluate(const double* action, double x_before) override {
     const mjModel* m = model();
     const mjData* d = data();
@@ -64,6 +47,22 @@ class Ant final : public MujocoEnv {
     r.terminated = !(finite && kZMin <= d->qpos[2] && d->qpos[2] <= kZMax);
     return r;
   }
+
+ protected:
+  void reset_noise(double* qpos, double* qvel) override {
+    add_uniform_normal_noise(qpos, qvel, kNoise);
+  }
+
+  void observe(std::vector<double>& obs) override {
+    const mjModel* m = model();
+    const mjData* d = data();
+    double* out = positions_and_velocities(m, d, obs, 2);
+    if (contact_forces_) {
+      copy_clipped(d->cfrc_ext, 6 * m->nbody, -kContactForceBound, kContactForceBound, out);
+    }
+  }
+
+  double pre_step() const override { return data()->xpos[3 * torso_]; }
 
  private:
   bool contact_forces_;

@@ -19,6 +19,14 @@ class HalfCheetah final : public MujocoEnv {
       : MujocoEnv({"HalfCheetah-v4", "half_cheetah.xml", 5, 1000},
                   embedded_model("half_cheetah.xml"), 17) {}
 
+  StepResult evaluate(const double* action, double x_before) override {
+    StepResult r;
+    r.terms.forward = kForwardWeight * (data()->qpos[0] - x_before) / dt();
+    r.terms.ctrl_cost = ctrl_cost(action, model()->nu, kCtrlCostWeight);
+    r.reward = r.terms.sum();
+    return r;
+  }
+
  protected:
   void reset_noise(double* qpos, double* qvel) override {
     add_uniform_normal_noise(qpos, qvel, kNoise);
@@ -26,15 +34,6 @@ class HalfCheetah final : public MujocoEnv {
 
   void observe(std::vector<double>& obs) override {
     positions_and_velocities(model(), data(), obs, 1);
-  }
-
- public:
-  StepResult evaluate(const double* action, double x_before) override {
-    StepResult r;
-    r.terms.forward = kForwardWeight * (data()->qpos[0] - x_before) / dt();
-    r.terms.ctrl_cost = ctrl_cost(action, model()->nu, kCtrlCostWeight);
-    r.reward = r.terms.sum();
-    return r;
   }
 };
 

@@ -22,6 +22,16 @@ class Hopper final : public MujocoEnv {
  public:
   Hopper() : MujocoEnv({"Hopper-v4", "hopper.xml", 4, 1000}, embedded_model("hopper.xml"), 11) {}
 
+  StepResult evaluate(const double* action, double x_before) override {
+    StepResult r;
+    r.terms.forward = kForwardWeight * (data()->qpos[0] - x_before) / dt();
+    r.terms.healthy = kHealthyReward;
+    r.terms.ctrl_cost = ctrl_cost(action, model()->nu, kCtrlCostWeight);
+    r.reward = r.terms.sum();
+    r.terminated = !healthy();
+    return r;
+  }
+
  protected:
   void reset_noise(double* qpos, double* qvel) override { add_uniform_noise(qpos, qvel, kNoise); }
 
@@ -40,17 +50,6 @@ class Hopper final : public MujocoEnv {
       if (!in_bounds(d->qvel[i])) return false;
     }
     return kZMin < d->qpos[1] && -kAngleBound < d->qpos[2] && d->qpos[2] < kAngleBound;
-  }
-
- public:
-  StepResult evaluate(const double* action, double x_before) override {
-    StepResult r;
-    r.terms.forward = kForwardWeight * (data()->qpos[0] - x_before) / dt();
-    r.terms.healthy = kHealthyReward;
-    r.terms.ctrl_cost = ctrl_cost(action, model()->nu, kCtrlCostWeight);
-    r.reward = r.terms.sum();
-    r.terminated = !healthy();
-    return r;
   }
 };
 

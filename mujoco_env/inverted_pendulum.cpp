@@ -21,17 +21,6 @@ class InvertedPendulum final : public MujocoEnv {
       : MujocoEnv({"InvertedPendulum-v4", "inverted_pendulum.xml", 2, 1000},
                   embedded_model("inverted_pendulum.xml"), 4) {}
 
- protected:
-  void reset_noise(double* qpos, double* qvel) override { add_uniform_noise(qpos, qvel, kNoise); }
-
-  void observe(std::vector<double>& obs) override {
-    obs[0] = data()->qpos[0];
-    obs[1] = data()->qpos[1];
-    obs[2] = data()->qvel[0];
-    obs[3] = data()->qvel[1];
-  }
-
- public:
   StepResult evaluate(const double*, double) override {
     bool finite = true;
     for (double v : obs()) finite = finite && std::isfinite(v);
@@ -40,6 +29,16 @@ class InvertedPendulum final : public MujocoEnv {
     r.reward = 1.0;
     r.terminated = !finite || std::abs(data()->qpos[1]) > kAngleBound;
     return r;
+  }
+
+ protected:
+  void reset_noise(double* qpos, double* qvel) override { add_uniform_noise(qpos, qvel, kNoise); }
+
+  void observe(std::vector<double>& obs) override {
+    obs[0] = data()->qpos[0];
+    obs[1] = data()->qpos[1];
+    obs[2] = data()->qvel[0];
+    obs[3] = data()->qvel[1];
   }
 };
 

@@ -17,20 +17,19 @@ class Swimmer final : public MujocoEnv {
  public:
   Swimmer() : MujocoEnv({"Swimmer-v4", "swimmer.xml", 4, 1000}, embedded_model("swimmer.xml"), 8) {}
 
- protected:
-  void reset_noise(double* qpos, double* qvel) override { add_uniform_noise(qpos, qvel, kNoise); }
-
-  void observe(std::vector<double>& obs) override {
-    positions_and_velocities(model(), data(), obs, 2);
-  }
-
- public:
   StepResult evaluate(const double* action, double x_before) override {
     StepResult r;
     r.terms.forward = kForwardWeight * (data()->qpos[0] - x_before) / dt();
     r.terms.ctrl_cost = ctrl_cost(action, model()->nu, kCtrlCostWeight);
     r.reward = r.terms.sum();
     return r;
+  }
+
+ protected:
+  void reset_noise(double* qpos, double* qvel) override { add_uniform_noise(qpos, qvel, kNoise); }
+
+  void observe(std::vector<double>& obs) override {
+    positions_and_velocities(model(), data(), obs, 2);
   }
 };
 

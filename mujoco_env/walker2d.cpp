@@ -20,14 +20,6 @@ class Walker2d final : public MujocoEnv {
   Walker2d()
       : MujocoEnv({"Walker2d-v4", "walker2d.xml", 4, 1000}, embedded_model("walker2d.xml"), 17) {}
 
- protected:
-  void reset_noise(double* qpos, double* qvel) override { add_uniform_noise(qpos, qvel, kNoise); }
-
-  void observe(std::vector<double>& obs) override {
-    positions_and_velocities(model(), data(), obs, 1, 10.0);
-  }
-
- public:
   StepResult evaluate(const double* action, double x_before) override {
     const double* qpos = data()->qpos;
     const bool healthy =
@@ -39,6 +31,13 @@ class Walker2d final : public MujocoEnv {
     r.reward = r.terms.sum();
     r.terminated = !healthy;
     return r;
+  }
+
+ protected:
+  void reset_noise(double* qpos, double* qvel) override { add_uniform_noise(qpos, qvel, kNoise); }
+
+  void observe(std::vector<double>& obs) override {
+    positions_and_velocities(model(), data(), obs, 1, 10.0);
   }
 };
 
