@@ -8,6 +8,10 @@ using detail::expand;
 
 namespace {
 
+// Each op's identity (tape.hpp).
+constexpr OpTag kAdd{"add"}, kSub{"sub"}, kMul{"mul"}, kDiv{"div"}, kMinimum{"minimum"},
+    kMaximum{"maximum"};
+
 // Records a broadcasting binary op and returns it with both operands at the output's shape.
 template <class T>
 struct Binary {
@@ -16,8 +20,8 @@ struct Binary {
 };
 
 template <class T>
-Binary<T> record_binary(const char* op, Var<T> a, Var<T> b, BackwardFn<T> backward) {
-  auto [rows, cols] = detail::broadcast_shape(op, a, b);
+Binary<T> record_binary(const OpTag& op, Var<T> a, Var<T> b, BackwardFn<T> backward) {
+  auto [rows, cols] = detail::broadcast_shape(op.name, a, b);
   Tape<T>& t = a.tape();
   Var<T> y = t.record(op, rows, cols, {a, b}, backward);
   return {y, expand(t, a.value(), rows, cols), expand(t, b.value(), rows, cols)};
@@ -42,7 +46,7 @@ struct BinaryGrad {
 
 template <class T>
 Var<T> add(Var<T> a, Var<T> b) {
-  auto r = record_binary<T>("add", a, b, [](Tape<T>& t, const Node<T>& n) {
+  auto r = record_binary<T>(kAdd, a, b, [](Tape<T>& t, const Node<T>& n) {
     add_reduced(t.node(n.in[0]), n.adj.array());  // d(a + b) = da + db
     add_reduced(t.node(n.in[1]), n.adj.array());
   });
@@ -52,7 +56,7 @@ Var<T> add(Var<T> a, Var<T> b) {
 
 template <class T>
 Var<T> sub(Var<T> a, Var<T> b) {
-  auto r = record_binary<T>("sub", a, b, [](Tape<T>& t, const Node<T>& n) {
+  auto r = record_binary<T>(kSub, a, b, [](Tape<T>& t, const Node<T>& n) {
     add_reduced(t.node(n.in[0]), n.adj.array());
     add_reduced(t.node(n.in[1]), -n.adj.array());
   });
@@ -62,7 +66,7 @@ Var<T> sub(Var<T> a, Var<T> b) {
 
 template <class T>
 Var<T> mul(Var<T> a, Var<T> b) {
-  auto r = record_binary<T>("mul", a, b, [](Tape<T>& t, const Node<T>& n) {
+  auto r = record_binary<T>(kMul, a, b, [](Tape<T>& t, const Node<T>& n) {
     BinaryGrad<T> d(t, n);
     add_reduced(d.in_a, d.g * d.b.array());  // d(ab) = b da + a db
     add_reduced(d.in_b, d.g * d.a.array());
@@ -73,7 +77,7 @@ Var<T> mul(Var<T> a, Var<T> b) {
 
 template <class T>
 Var<T> div(Var<T> a, Var<T> b) {
-  auto r = record_binary<T>("div", a, b, [](Tape<T>& t, const Node<T>& n) {
+  auto r = record_binary<T>(kDiv, a, b, [](Tape<T>& t, const Node<T>& n) {
     BinaryGrad<T> d(t, n);
     add_reduced(d.in_a, d.g / d.b.array());  // d(a/b) = da / b - (a/b) db / b
     add_reduced(d.in_b, -d.g * n.value.array() / d.b.array());
@@ -84,7 +88,7 @@ Var<T> div(Var<T> a, Var<T> b) {
 
 template <class T>
 Var<T> minimum(Var<T> a, Var<T> b) {
-  auto r = record_binary<T>("minimum", a, b, [](Tape<T>& t, const Node<T>& n) {
+  auto r = record_binary<T>(kMinimum, a, b, [](Tape<T>& t, const Node<T>& n) {
     BinaryGrad<T> d(t, n);
     auto a_wins = d.a.array() <= d.b.array();
     add_reduced(d.in_a, a_wins.select(d.g, T(0)));
@@ -96,7 +100,7 @@ Var<T> minimum(Var<T> a, Var<T> b) {
 
 template <class T>
 Var<T> maximum(Var<T> a, Var<T> b) {
-  auto r = record_binary<T>("maximum", a, b, [](Tape<T>& t, const Node<T>& n) {
+  auto r = record_binary<T>(kMaximum, a, b, [](Tape<T>& t, const Node<T>& n) {
     BinaryGrad<T> d(t, n);
     auto a_wins = d.a.array() >= d.b.array();
     add_reduced(d.in_a, a_wins.select(d.g, T(0)));

@@ -7,9 +7,9 @@ namespace mdpo::ad {
 
 template <class T>
 Var<T> tanh_gaussian_log_prob(Var<T> u, Var<T> mu, Var<T> log_std) {
-  const char* op = "tanh_gaussian_log_prob";
-  detail::require_same_shape(op, u, mu);
-  detail::require_same_shape(op, u, log_std);
+  static constexpr OpTag op{"tanh_gaussian_log_prob"};
+  detail::require_same_shape(op.name, u, mu);
+  detail::require_same_shape(op.name, u, log_std);
   Tape<T>& t = u.tape();
   Var<T> y = t.record(op, u.rows(), u.cols(), {u, mu, log_std}, [](Tape<T>& t, const Node<T>& n) {
     Node<T>& u = t.node(n.in[0]);

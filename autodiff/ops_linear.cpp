@@ -20,15 +20,20 @@ void linear_backward(Tape<T>& t, const Node<T>& n, const G& g) {
   if (b.needs_grad) b.adj += g.colwise().sum();
 }
 
+// Each op's identity (tape.hpp).
+constexpr OpTag kMatmul{"matmul"}, kLinear{"linear"}, kLinearRelu{"linear_relu"},
+    kLinearPair{"linear_pair"};
+
 template <class T>
-Var<T> record_linear(const char* op, Var<T> x, Var<T> w, Var<T> b, BackwardFn<T> backward) {
-  detail::require_same_tape(op, x, w);
-  detail::require_same_tape(op, x, b);
+Var<T> record_linear(const OpTag& op, Var<T> x, Var<T> w, Var<T> b, BackwardFn<T> backward) {
+  detail::require_same_tape(op.name, x, w);
+  detail::require_same_tape(op.name, x, b);
   if (x.cols() != w.rows()) {
-    detail::shape_error(op, "x and W have " + detail::shapes(x, w) + " (x.cols != W.rows)");
+    detail::shape_error(op.name, "x and W have " + detail::shapes(x, w) + " (x.cols != W.rows)");
   }
   if (b.rows() != 1 || b.cols() != w.cols()) {
-    detail::shape_error(op, "W and b have " + detail::shapes(w, b) + " (b must be 1 x W.cols)");
+    detail::shape_error(op.name,
+                        "W and b have " + detail::shapes(w, b) + " (b must be 1 x W.cols)");
   }
   Var<T> y = x.tape().record(op, x.rows(), w.cols(), {x, w, b}, backward);
   MatrixMap<T>& out = detail::out(y);
@@ -46,26 +51,25 @@ Var<T> matmul(Var<T> a, Var<T> b) {
   if (a.cols() != b.rows()) {
     detail::shape_error("matmul", detail::shapes(a, b) + " do not fit (a.cols != b.rows)");
   }
-  Var<T> y =
-      a.tape().record("matmul", a.rows(), b.cols(), {a, b}, [](Tape<T>& t, const Node<T>& n) {
-        Node<T>& a = t.node(n.in[0]);
-        Node<T>& b = t.node(n.in[1]);
-        if (a.needs_grad) product(a.adj, n.adj, b.value.transpose(), true);  // d(AB) = dA B + A dB
-        if (b.needs_grad) product(b.adj, a.value.transpose(), n.adj, true);
-      });
+  Var<T> y = a.tape().record(kMatmul, a.rows(), b.cols(), {a, b}, [](Tape<T>& t, const Node<T>& n) {
+    Node<T>& a = t.node(n.in[0]);
+    Node<T>& b = t.node(n.in[1]);
+    if (a.needs_grad) product(a.adj, n.adj, b.value.transpose(), true);  // d(AB) = dA B + A dB
+    if (b.needs_grad) product(b.adj, a.value.transpose(), n.adj, true);
+  });
   product(detail::out(y), a.value(), b.value(), false);
   return y;
 }
 
 template <class T>
 Var<T> linear(Var<T> x, Var<T> w, Var<T> b) {
-  return record_linear<T>("linear", x, w, b,
+  return record_linear<T>(kLinear, x, w, b,
                           [](Tape<T>& t, const Node<T>& n) { linear_backward(t, n, n.adj); });
 }
 
 template <class T>
 Var<T> linear_relu(Var<T> x, Var<T> w, Var<T> b) {
-  Var<T> y = record_linear<T>("linear_relu", x, w, b, [](Tape<T>& t, const Node<T>& n) {
+  Var<T> y = record_linear<T>(kLinearRelu, x, w, b, [](Tape<T>& t, const Node<T>& n) {
     MatrixMap<T> g = t.scratch(n.adj.rows(), n.adj.cols());
     g.array() = (n.value.array() > T(0)).select(n.adj.array(), T(0));
     linear_backward(t, n, g);
@@ -77,32 +81,23 @@ Var<T> linear_relu(Var<T> x, Var<T> w, Var<T> b) {
 
 namespace {
 
-// linear_pair's layout: group g reads x whole (shared) or x's g-th k columns, and writes the
-// output's columns [g n, (g + 1) n). Its node: in = {x, w0, b0, w1, b1}, c = {relu, shared,
-// mask}; bit g of mask says whether group g's output depends on a parameter being trained, so
-// that a frozen network beside a trained one (pi_k beside pi, V_target beside V) costs nothing
-// in the backward.
-constexpr const char* kPairOp = "linear_pair";
-
+// linear_pair's state, its layout: group g reads x whole (shared) or x's g-th k columns, and
+// writes the output's columns [g n, (g + 1) n); in = {x, w0, b0, w1, b1}. Bit g of mask says
+// whether group g's output depends on a parameter being trained, so that a frozen network
+// beside a trained one (pi_k beside pi, V_target beside V) costs nothing in the backward.
 struct PairLayout {
-  bool shared;
+  bool relu, shared;
   Index k, n;  // each layer's in and out
   int mask;
   Index x0(int g) const { return shared ? 0 : g * k; }
 };
-
-template <class T>
-PairLayout pair_layout(Tape<T>& t, const Node<T>& n) {
-  return {n.c[1] != T(0), t.node(n.in[1]).value.rows(), n.value.cols() / 2,
-          static_cast<int>(n.c[2])};
-}
 
 // Which of x's groups carry a gradient: both if x needs one, unless x is itself a linear_pair
 // output read group by group, whose mask then says it exactly.
 template <class T>
 int input_mask(const Node<T>& x, bool shared) {
   if (!x.needs_grad) return 0;
-  if (!shared && x.op == kPairOp) return static_cast<int>(x.c[2]);
+  if (!shared && x.op == &kLinearPair) return state_of<PairLayout>(x).mask;
   return 3;
 }
 
@@ -121,8 +116,8 @@ void for_pair(const F& f) {
 
 template <class T>
 void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
-  const PairLayout l = pair_layout(t, n);
-  const bool relu = n.c[0] != T(0);
+  const PairLayout& l = state_of<PairLayout>(n);
+  const bool relu = l.relu;
   Node<T>& x = t.node(n.in[0]);
   const int x_mask = input_mask(x, l.shared);
   // Scratch before the threads start: the arena is not thread-safe.
@@ -175,7 +170,7 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
 
 template <class T>
 Var<T> linear_pair(Var<T> x, Var<T> w0, Var<T> b0, Var<T> w1, Var<T> b1, bool relu) {
-  const char* op = kPairOp;
+  const char* op = kLinearPair.name;
   for (Var<T> v : {w0, b0, w1, b1}) detail::require_same_tape(op, x, v);
   if (w0.rows() != w1.rows() || w0.cols() != w1.cols() || b0.rows() != 1 || b1.rows() != 1 ||
       b0.cols() != w0.cols() || b1.cols() != w1.cols()) {
@@ -188,7 +183,8 @@ Var<T> linear_pair(Var<T> x, Var<T> w0, Var<T> b0, Var<T> w1, Var<T> b1, bool re
     detail::shape_error(op, "x has shape " + shape_of(x.value()) + " but W is " +
                                 shape_of(w0.value()) + " (x.cols must be W.rows or 2 W.rows)");
   }
-  Var<T> y = x.tape().record(op, x.rows(), 2 * n, {x, w0, b0, w1, b1}, linear_pair_backward<T>);
+  Var<T> y =
+      x.tape().record(kLinearPair, x.rows(), 2 * n, {x, w0, b0, w1, b1}, linear_pair_backward<T>);
   Node<T>& node = x.tape().node(y.id());
   const bool shared = x.cols() == k;
   const int x_mask = input_mask(x.node(), shared);
@@ -197,8 +193,8 @@ Var<T> linear_pair(Var<T> x, Var<T> w0, Var<T> b0, Var<T> w1, Var<T> b1, bool re
     const bool trains = (g == 0 ? w0 : w1).needs_grad() || (g == 0 ? b0 : b1).needs_grad();
     if (trains || (x_mask >> g & 1)) mask |= 1 << g;
   }
-  const PairLayout l{shared, k, n, mask};
-  node.c = {T(relu ? 1 : 0), T(shared ? 1 : 0), T(mask)};
+  const PairLayout l{relu, shared, k, n, mask};
+  x.tape().set_state(y, l);
   MatrixMap<T>& out = node.value;
   const MatrixMap<T>& xv = x.value();
   const std::array<const MatrixMap<T>*, 4> p{&w0.value(), &b0.value(), &w1.value(), &b1.value()};

@@ -5,12 +5,21 @@ namespace mdpo::ad {
 
 namespace {
 
+// Each op's identity (tape.hpp).
+constexpr OpTag kSum{"sum"}, kMean{"mean"}, kColSum{"col_sum"}, kColMean{"col_mean"},
+    kRowSum{"row_sum"}, kRowMean{"row_mean"};
+
 // The backward of every reduction: the input's adjoint gets the output's adjoint broadcast
 // back to the input's shape, times a constant (1 for sums, 1/count for means).
 template <class T>
+struct ReduceScale {
+  T k;  // 1 for sums, 1/count for means
+};
+
+template <class T>
 void reduce_backward(Tape<T>& t, const Node<T>& n) {
   auto adj = t.node(n.in[0]).adj.array();
-  const T k = n.c[0];
+  const T k = state_of<ReduceScale<T>>(n).k;
   if (n.adj.rows() == 1 && n.adj.cols() == 1) {
     adj += k * n.adj(0, 0);
   } else if (n.adj.rows() == 1) {
@@ -21,9 +30,9 @@ void reduce_backward(Tape<T>& t, const Node<T>& n) {
 }
 
 template <class T>
-Var<T> record_reduce(const char* op, Var<T> x, Index rows, Index cols, T k) {
+Var<T> record_reduce(const OpTag& op, Var<T> x, Index rows, Index cols, T k) {
   Var<T> y = x.tape().record(op, rows, cols, {x}, reduce_backward<T>);
-  x.tape().node(y.id()).c[0] = k;
+  x.tape().set_state(y, ReduceScale<T>{k});
   return y;
 }
 
@@ -36,7 +45,7 @@ T inverse(Index n) {
 
 template <class T>
 Var<T> sum(Var<T> x) {
-  Var<T> y = record_reduce<T>("sum", x, 1, 1, T(1));
+  Var<T> y = record_reduce<T>(kSum, x, 1, 1, T(1));
   detail::out(y)(0, 0) = x.value().sum();
   return y;
 }
@@ -44,14 +53,14 @@ Var<T> sum(Var<T> x) {
 template <class T>
 Var<T> mean(Var<T> x) {
   const T k = inverse<T>(x.value().size());
-  Var<T> y = record_reduce<T>("mean", x, 1, 1, k);
+  Var<T> y = record_reduce<T>(kMean, x, 1, 1, k);
   detail::out(y)(0, 0) = k * x.value().sum();
   return y;
 }
 
 template <class T>
 Var<T> col_sum(Var<T> x) {
-  Var<T> y = record_reduce<T>("col_sum", x, 1, x.cols(), T(1));
+  Var<T> y = record_reduce<T>(kColSum, x, 1, x.cols(), T(1));
   detail::out(y) = x.value().colwise().sum();
   return y;
 }
@@ -59,14 +68,14 @@ Var<T> col_sum(Var<T> x) {
 template <class T>
 Var<T> col_mean(Var<T> x) {
   const T k = inverse<T>(x.rows());
-  Var<T> y = record_reduce<T>("col_mean", x, 1, x.cols(), k);
+  Var<T> y = record_reduce<T>(kColMean, x, 1, x.cols(), k);
   detail::out(y) = k * x.value().colwise().sum();
   return y;
 }
 
 template <class T>
 Var<T> row_sum(Var<T> x) {
-  Var<T> y = record_reduce<T>("row_sum", x, x.rows(), 1, T(1));
+  Var<T> y = record_reduce<T>(kRowSum, x, x.rows(), 1, T(1));
   detail::out(y) = x.value().rowwise().sum();
   return y;
 }
@@ -74,7 +83,7 @@ Var<T> row_sum(Var<T> x) {
 template <class T>
 Var<T> row_mean(Var<T> x) {
   const T k = inverse<T>(x.cols());
-  Var<T> y = record_reduce<T>("row_mean", x, x.rows(), 1, k);
+  Var<T> y = record_reduce<T>(kRowMean, x, x.rows(), 1, k);
   detail::out(y) = k * x.value().rowwise().sum();
   return y;
 }

@@ -3,13 +3,26 @@
 
 namespace mdpo::ad {
 
+namespace {
+
+// Each op's identity (tape.hpp).
+constexpr OpTag kConcatCols{"concat_cols"}, kSliceCols{"slice_cols"},
+    kStopGradient{"stop_gradient"};
+
+// Where slice_cols starts.
+struct SliceStart {
+  Index col;
+};
+
+}  // namespace
+
 template <class T>
 Var<T> concat_cols(Var<T> a, Var<T> b) {
   detail::require_same_tape("concat_cols", a, b);
   if (a.rows() != b.rows())
     detail::shape_error("concat_cols", detail::shapes(a, b) + ": rows differ");
   const Index ca = a.cols();
-  Var<T> y = a.tape().record("concat_cols", a.rows(), ca + b.cols(), {a, b},
+  Var<T> y = a.tape().record(kConcatCols, a.rows(), ca + b.cols(), {a, b},
                              [](Tape<T>& t, const Node<T>& n) {
                                Node<T>& a = t.node(n.in[0]);
                                Node<T>& b = t.node(n.in[1]);
@@ -29,17 +42,17 @@ Var<T> slice_cols(Var<T> x, Index start, Index count) {
                                           std::to_string(start + count) + ") outside shape " +
                                           shape_of(x.value()));
   }
-  Var<T> y = x.tape().record("slice_cols", x.rows(), count, {x}, [](Tape<T>& t, const Node<T>& n) {
-    t.node(n.in[0]).adj.middleCols(static_cast<Index>(n.c[0]), n.adj.cols()) += n.adj;
+  Var<T> y = x.tape().record(kSliceCols, x.rows(), count, {x}, [](Tape<T>& t, const Node<T>& n) {
+    t.node(n.in[0]).adj.middleCols(state_of<SliceStart>(n).col, n.adj.cols()) += n.adj;
   });
-  x.tape().node(y.id()).c[0] = static_cast<T>(start);  // exact: column counts are small
+  x.tape().set_state(y, SliceStart{start});
   detail::out(y) = x.value().middleCols(start, count);
   return y;
 }
 
 template <class T>
 Var<T> stop_gradient(Var<T> x) {
-  Var<T> y = x.tape().record("stop_gradient", x.rows(), x.cols(), {}, nullptr);
+  Var<T> y = x.tape().record(kStopGradient, x.rows(), x.cols(), {}, nullptr);
   detail::out(y) = x.value();
   return y;
 }

@@ -8,12 +8,29 @@ namespace mdpo::ad {
 
 namespace {
 
+// Each op's identity (tape.hpp).
+constexpr OpTag kNeg{"neg"}, kScale{"scale"}, kShift{"shift"}, kExp{"exp"}, kLog{"log"},
+    kTanh{"tanh"}, kRelu{"relu"}, kSoftplus{"softplus"}, kSquare{"square"}, kSqrt{"sqrt"},
+    kPow{"pow"}, kClamp{"clamp"}, kClampSt{"clamp_st"};
+
 template <class T>
-Var<T> record_unary(const char* op, Var<T> x, BackwardFn<T> backward, T c0 = 0, T c1 = 0) {
-  Var<T> y = x.tape().record(op, x.rows(), x.cols(), {x}, backward);
-  x.tape().node(y.id()).c = {c0, c1};
-  return y;
+Var<T> record_unary(const OpTag& op, Var<T> x, BackwardFn<T> backward) {
+  return x.tape().record(op, x.rows(), x.cols(), {x}, backward);
 }
+
+// The constants of scale, pow and clamp.
+template <class T>
+struct Factor {
+  T c;
+};
+template <class T>
+struct Exponent {
+  T p;
+};
+template <class T>
+struct Bounds {
+  T lo, hi;
+};
 
 // The adjoint of a unary node's input, as an array.
 template <class T>
@@ -30,23 +47,25 @@ auto in_value(Tape<T>& t, const Node<T>& n) {
 
 template <class T>
 Var<T> neg(Var<T> x) {
-  Var<T> y = record_unary<T>("neg", x,
-                             [](Tape<T>& t, const Node<T>& n) { in_adj(t, n) -= n.adj.array(); });
+  Var<T> y =
+      record_unary<T>(kNeg, x, [](Tape<T>& t, const Node<T>& n) { in_adj(t, n) -= n.adj.array(); });
   detail::out(y) = -x.value();
   return y;
 }
 
 template <class T>
 Var<T> scale(Var<T> x, Scalar<T> c) {
-  Var<T> y = record_unary<T>(
-      "scale", x, [](Tape<T>& t, const Node<T>& n) { in_adj(t, n) += n.c[0] * n.adj.array(); }, c);
+  Var<T> y = record_unary<T>(kScale, x, [](Tape<T>& t, const Node<T>& n) {
+    in_adj(t, n) += state_of<Factor<T>>(n).c * n.adj.array();
+  });
+  x.tape().set_state(y, Factor<T>{c});
   detail::out(y) = c * x.value();
   return y;
 }
 
 template <class T>
 Var<T> shift(Var<T> x, Scalar<T> c) {
-  Var<T> y = record_unary<T>("shift", x,
+  Var<T> y = record_unary<T>(kShift, x,
                              [](Tape<T>& t, const Node<T>& n) { in_adj(t, n) += n.adj.array(); });
   detail::out(y).array() = x.value().array() + c;
   return y;
@@ -54,7 +73,7 @@ Var<T> shift(Var<T> x, Scalar<T> c) {
 
 template <class T>
 Var<T> exp(Var<T> x) {
-  Var<T> y = record_unary<T>("exp", x, [](Tape<T>& t, const Node<T>& n) {
+  Var<T> y = record_unary<T>(kExp, x, [](Tape<T>& t, const Node<T>& n) {
     in_adj(t, n) += n.adj.array() * n.value.array();  // d e^x = e^x dx
   });
   detail::out(y).array() = x.value().array().exp();
@@ -63,7 +82,7 @@ Var<T> exp(Var<T> x) {
 
 template <class T>
 Var<T> log(Var<T> x) {
-  Var<T> y = record_unary<T>("log", x, [](Tape<T>& t, const Node<T>& n) {
+  Var<T> y = record_unary<T>(kLog, x, [](Tape<T>& t, const Node<T>& n) {
     in_adj(t, n) += n.adj.array() / in_value(t, n);
   });
   detail::out(y).array() = x.value().array().log();
@@ -72,7 +91,7 @@ Var<T> log(Var<T> x) {
 
 template <class T>
 Var<T> tanh(Var<T> x) {
-  Var<T> y = record_unary<T>("tanh", x, [](Tape<T>& t, const Node<T>& n) {
+  Var<T> y = record_unary<T>(kTanh, x, [](Tape<T>& t, const Node<T>& n) {
     in_adj(t, n) += n.adj.array() * (T(1) - n.value.array().square());
   });
   detail::out(y).array() = x.value().array().tanh();
@@ -81,7 +100,7 @@ Var<T> tanh(Var<T> x) {
 
 template <class T>
 Var<T> relu(Var<T> x) {
-  Var<T> y = record_unary<T>("relu", x, [](Tape<T>& t, const Node<T>& n) {
+  Var<T> y = record_unary<T>(kRelu, x, [](Tape<T>& t, const Node<T>& n) {
     in_adj(t, n) += (n.value.array() > T(0)).select(n.adj.array(), T(0));
   });
   detail::out(y).array() = x.value().array().max(T(0));
@@ -90,7 +109,7 @@ Var<T> relu(Var<T> x) {
 
 template <class T>
 Var<T> softplus(Var<T> x) {
-  Var<T> y = record_unary<T>("softplus", x, [](Tape<T>& t, const Node<T>& n) {
+  Var<T> y = record_unary<T>(kSoftplus, x, [](Tape<T>& t, const Node<T>& n) {
     // sigmoid(x) = 1 / (1 + e^-x): e^-x overflows to inf for very negative x, giving 0.
     in_adj(t, n) += n.adj.array() / (T(1) + (-in_value(t, n)).exp());
   });
@@ -102,7 +121,7 @@ Var<T> softplus(Var<T> x) {
 
 template <class T>
 Var<T> square(Var<T> x) {
-  Var<T> y = record_unary<T>("square", x, [](Tape<T>& t, const Node<T>& n) {
+  Var<T> y = record_unary<T>(kSquare, x, [](Tape<T>& t, const Node<T>& n) {
     in_adj(t, n) += T(2) * n.adj.array() * in_value(t, n);
   });
   detail::out(y).array() = x.value().array().square();
@@ -111,7 +130,7 @@ Var<T> square(Var<T> x) {
 
 template <class T>
 Var<T> sqrt(Var<T> x) {
-  Var<T> y = record_unary<T>("sqrt", x, [](Tape<T>& t, const Node<T>& n) {
+  Var<T> y = record_unary<T>(kSqrt, x, [](Tape<T>& t, const Node<T>& n) {
     in_adj(t, n) += T(0.5) * n.adj.array() / n.value.array();
   });
   detail::out(y).array() = x.value().array().sqrt();
@@ -120,13 +139,11 @@ Var<T> sqrt(Var<T> x) {
 
 template <class T>
 Var<T> pow(Var<T> x, Scalar<T> p) {
-  Var<T> y = record_unary<T>(
-      "pow", x,
-      [](Tape<T>& t, const Node<T>& n) {
-        const T p = n.c[0];
-        in_adj(t, n) += p * n.adj.array() * in_value(t, n).pow(p - T(1));
-      },
-      p);
+  Var<T> y = record_unary<T>(kPow, x, [](Tape<T>& t, const Node<T>& n) {
+    const T p = state_of<Exponent<T>>(n).p;
+    in_adj(t, n) += p * n.adj.array() * in_value(t, n).pow(p - T(1));
+  });
+  x.tape().set_state(y, Exponent<T>{p});
   detail::out(y).array() = x.value().array().pow(p);
   return y;
 }
@@ -134,13 +151,12 @@ Var<T> pow(Var<T> x, Scalar<T> p) {
 template <class T>
 Var<T> clamp(Var<T> x, Scalar<T> lo, Scalar<T> hi) {
   if (!(lo <= hi)) detail::shape_error("clamp", "lower bound above upper bound");
-  Var<T> y = record_unary<T>(
-      "clamp", x,
-      [](Tape<T>& t, const Node<T>& n) {
-        auto v = in_value(t, n);
-        in_adj(t, n) += (v > n.c[0] && v < n.c[1]).select(n.adj.array(), T(0));
-      },
-      lo, hi);
+  Var<T> y = record_unary<T>(kClamp, x, [](Tape<T>& t, const Node<T>& n) {
+    auto v = in_value(t, n);
+    const Bounds<T>& b = state_of<Bounds<T>>(n);
+    in_adj(t, n) += (v > b.lo && v < b.hi).select(n.adj.array(), T(0));
+  });
+  x.tape().set_state(y, Bounds<T>{lo, hi});
   detail::out(y).array() = x.value().array().max(lo).min(hi);
   return y;
 }
@@ -148,7 +164,7 @@ Var<T> clamp(Var<T> x, Scalar<T> lo, Scalar<T> hi) {
 template <class T>
 Var<T> clamp_st(Var<T> x, Scalar<T> lo, Scalar<T> hi) {
   if (!(lo <= hi)) detail::shape_error("clamp_st", "lower bound above upper bound");
-  Var<T> y = record_unary<T>("clamp_st", x, [](Tape<T>& t, const Node<T>& n) {
+  Var<T> y = record_unary<T>(kClampSt, x, [](Tape<T>& t, const Node<T>& n) {
     in_adj(t, n) += n.adj.array();  // straight through: the clamp is invisible to the gradient
   });
   detail::out(y).array() = x.value().array().max(lo).min(hi);

@@ -5,14 +5,19 @@
 
 namespace mdpo::ad {
 
+namespace {
+constexpr OpTag kInput{"input"}, kConstant{"constant"}, kParam{"param"}, kFrozen{"frozen"};
+}  // namespace
+
 template <class T>
-Node<T>& Tape<T>::push(const char* op) {
+Node<T>& Tape<T>::push(const OpTag& op) {
   if (size_ == nodes_.size()) nodes_.emplace_back();
   Node<T>& n = nodes_[size_++];
   n.backward = nullptr;
-  n.in = {-1, -1, -1, -1, -1};
-  n.c = {};
-  n.op = op;
+  n.in = nullptr;
+  n.n_in = 0;
+  n.state = nullptr;
+  n.op = &op;
   n.needs_grad = false;
   n.is_param = false;
   rebind(n.adj, 0, 0);
@@ -28,7 +33,7 @@ void Tape<T>::rebind(MatrixMap<T>& map, Index rows, Index cols) {
 
 template <class T>
 Var<T> Tape<T>::input(const Eigen::Ref<const Matrix<T>>& x) {
-  Node<T>& n = push("input");
+  Node<T>& n = push(kInput);
   rebind(n.value, x.rows(), x.cols());
   n.value = x;
   return Var<T>(this, static_cast<int>(size_ - 1));
@@ -36,7 +41,7 @@ Var<T> Tape<T>::input(const Eigen::Ref<const Matrix<T>>& x) {
 
 template <class T>
 Var<T> Tape<T>::constant(Index rows, Index cols, T value) {
-  Node<T>& n = push("constant");
+  Node<T>& n = push(kConstant);
   rebind(n.value, rows, cols);
   n.value.setConstant(value);
   return Var<T>(this, static_cast<int>(size_ - 1));
@@ -48,7 +53,7 @@ Var<T> Tape<T>::param(Param<T>& p) {
     throw std::invalid_argument("param '" + p.name + "': grad is " + shape_of(p.grad) +
                                 " but value is " + shape_of(p.value));
   }
-  Node<T>& n = push("param");
+  Node<T>& n = push(kParam);
   new (&n.value) MatrixMap<T>(p.value.data(), p.value.rows(), p.value.cols());
   new (&n.adj) MatrixMap<T>(p.grad.data(), p.grad.rows(), p.grad.cols());
   n.needs_grad = true;
@@ -58,27 +63,27 @@ Var<T> Tape<T>::param(Param<T>& p) {
 
 template <class T>
 Var<T> Tape<T>::frozen(const Param<T>& p) {
-  Node<T>& n = push("frozen");
+  Node<T>& n = push(kFrozen);
   // Aliases the parameter's storage; no op writes a leaf's value, so the const_cast is safe.
   new (&n.value) MatrixMap<T>(const_cast<T*>(p.value.data()), p.value.rows(), p.value.cols());
   return Var<T>(this, static_cast<int>(size_ - 1));
 }
 
 template <class T>
-Var<T> Tape<T>::record(const char* op, Index rows, Index cols, std::initializer_list<Var<T>> inputs,
-                       BackwardFn<T> backward) {
+Var<T> Tape<T>::record(const OpTag& op, Index rows, Index cols,
+                       std::initializer_list<Var<T>> inputs, BackwardFn<T> backward) {
   bool needs_grad = false;
-  std::array<int, 5> in{-1, -1, -1, -1, -1};
-  std::size_t k = 0;
   for (const Var<T>& v : inputs) {
     if (&v.tape() != this)
-      throw std::invalid_argument(std::string(op) + ": input from another tape");
-    if (k == in.size()) throw std::invalid_argument(std::string(op) + ": more than 5 inputs");
-    in[k++] = v.id();
+      throw std::invalid_argument(std::string(op.name) + ": input from another tape");
     needs_grad = needs_grad || v.needs_grad();
   }
+  int* in = inputs.size() > 0 ? arena_.allocate<int>(inputs.size()) : nullptr;
+  int k = 0;
+  for (const Var<T>& v : inputs) in[k++] = v.id();
   Node<T>& n = push(op);
   n.in = in;
+  n.n_in = k;
   rebind(n.value, rows, cols);
   if (needs_grad) {
     n.needs_grad = true;
@@ -134,9 +139,7 @@ bool Tape<T>::start_backward(Var<T> y) {
   for (int i = y.id(); i >= 0; --i) {
     Node<T>& n = node(i);
     if (!live_[static_cast<std::size_t>(i)] || !n.needs_grad) continue;
-    for (int in : n.in) {
-      if (in >= 0) live_[static_cast<std::size_t>(in)] = 1;
-    }
+    for (int k = 0; k < n.n_in; ++k) live_[static_cast<std::size_t>(n.in[k])] = 1;
     if (!n.is_param) n.adj.setZero();
   }
   return true;

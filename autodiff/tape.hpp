@@ -5,10 +5,11 @@
 // leaves that live outside the tape; backward accumulates into their own `grad` buffers.
 #pragma once
 
-#include <array>
 #include <deque>
 #include <initializer_list>
+#include <new>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "autodiff/arena.hpp"
@@ -25,18 +26,32 @@ struct Node;
 template <class T>
 using BackwardFn = void (*)(Tape<T>&, const Node<T>&);
 
+// An op's identity: one static object per op, which nodes point to (compared by address, as a
+// string literal's is not guaranteed unique); its name goes into messages.
+struct OpTag {
+  const char* name;
+};
+
 template <class T>
 struct Node {
   MatrixMap<T> value{nullptr, 0, 0};
   MatrixMap<T> adj{nullptr, 0, 0};    // same shape as value; empty unless needs_grad
   MatrixMap<T> saved{nullptr, 0, 0};  // an intermediate the op keeps for its backward
   BackwardFn<T> backward = nullptr;
-  std::array<int, 5> in{-1, -1, -1, -1, -1};  // input node ids (linear_pair has 5)
-  std::array<T, 3> c{};                       // the op's constants (exponent, bounds, ...)
-  const char* op = "";
+  const int* in = nullptr;  // the ids of the n_in input nodes, in the arena
+  int n_in = 0;
+  const void* state = nullptr;  // the op's own typed state (Tape::set_state), in the arena
+  const OpTag* op = nullptr;
   bool needs_grad = false;
   bool is_param = false;  // adj is the parameter's own grad buffer
 };
+
+// The state a node's op stored with Tape::set_state (a free function: inside a template, a member
+// template call would need the `template` keyword).
+template <class S, class T>
+const S& state_of(const Node<T>& n) {
+  return *static_cast<const S*>(n.state);
+}
 
 // A trainable tensor that outlives tapes. Backward adds into grad; an optimizer zeroes it.
 template <class T>
@@ -91,8 +106,18 @@ class Tape {
 
   // For ops: records a rows x cols node whose value the caller then computes. It needs a
   // gradient if any input does; only then is `backward` kept.
-  Var<T> record(const char* op, Index rows, Index cols, std::initializer_list<Var<T>> inputs,
+  Var<T> record(const OpTag& op, Index rows, Index cols, std::initializer_list<Var<T>> inputs,
                 BackwardFn<T> backward);
+  // Keeps the op's state (plain data: flags, constants) with var's node, in the arena; its
+  // backward reads it with state_of<S>(node). Allocation-free after the first pass, like values.
+  template <class S>
+  void set_state(Var<T> var, const S& s) {
+    static_assert(std::is_trivially_copyable_v<S> && std::is_trivially_destructible_v<S>,
+                  "op state lives in the arena, which runs no destructors");
+    static_assert(alignof(S) <= Arena::kAlign);
+    S* p = new (arena_.allocate<S>(1)) S(s);
+    node(var.id()).state = p;
+  }
   // Keeps an intermediate of var's op for its backward (node.saved).
   MatrixMap<T>& save(Var<T> var, Index rows, Index cols);
   // Uninitialized arena storage valid until reset(), for an op's forward or backward.
@@ -114,7 +139,7 @@ class Tape {
   std::size_t arena_bytes() const { return arena_.capacity(); }
 
  private:
-  Node<T>& push(const char* op);
+  Node<T>& push(const OpTag& op);
   void rebind(MatrixMap<T>& map, Index rows, Index cols);
   // Checks y, marks the nodes it depends on and zeroes their adjoints; false if no gradient.
   bool start_backward(Var<T> y);

@@ -6,7 +6,8 @@ namespace {
 
 // x^2 with a deliberately wrong derivative (x instead of 2x).
 V bad_square(V x) {
-  V y = x.tape().record("bad_square", x.rows(), x.cols(), {x},
+  static constexpr OpTag kBadSquare{"bad_square"};
+  V y = x.tape().record(kBadSquare, x.rows(), x.cols(), {x},
                         [](Tape<double>& t, const Node<double>& n) {
                           Node<double>& x = t.node(n.in[0]);
                           x.adj.array() += n.adj.array() * x.value.array();
