@@ -26,6 +26,22 @@ double rel_error(const MatF& got, const MatD& want) {
   return (got.cast<double>() - want).cwiseAbs().maxCoeff() / want.cwiseAbs().maxCoeff();
 }
 
+// A case's random operands, stored as the engine would pass them, and their double op(A), op(B).
+struct Operands {
+  MatF a, b, c0;
+  MatD ad, bd;
+  explicit Operands(const Case& c)
+      : a(c.ta ? MatF::Random(c.k, c.m) : MatF::Random(c.m, c.k)),
+        b(c.tb ? MatF::Random(c.n, c.k) : MatF::Random(c.k, c.n)),
+        c0(MatF::Random(c.m, c.n)),
+        ad(c.ta ? MatD(a.cast<double>().transpose()) : MatD(a.cast<double>())),
+        bd(c.tb ? MatD(b.cast<double>().transpose()) : MatD(b.cast<double>())) {}
+  // What the product adds onto: C0 if the case accumulates, else zero (double).
+  MatD base(const Case& c) const {
+    return c.add ? MatD(c0.cast<double>()) : MatD(MatD::Zero(c.m, c.n));
+  }
+};
+
 MatF run(const Case& c, const MatF& a, const MatF& b, const MatF& c0) {
   MatF out = c0;
   if (c.ta && c.tb) {
@@ -50,12 +66,9 @@ TEST_CASE("product: libxsmm's kernels agree with Eigen's in every orientation th
       {7, 5, 3, false, false, true},       {64, 33, 96, true, true, false}};
   for (const Case& c : cases) {
     INFO(c.m, "x", c.k, "x", c.n, c.ta ? " At" : "", c.tb ? " Bt" : "", c.add ? " +=" : "");
-    const MatF a = c.ta ? MatF::Random(c.k, c.m) : MatF::Random(c.m, c.k);
-    const MatF b = c.tb ? MatF::Random(c.n, c.k) : MatF::Random(c.k, c.n);
-    const MatF c0 = MatF::Random(c.m, c.n);
-    const MatD ad = c.ta ? MatD(a.cast<double>().transpose()) : a.cast<double>();
-    const MatD bd = c.tb ? MatD(b.cast<double>().transpose()) : b.cast<double>();
-    const MatD want = (c.add ? MatD(c0.cast<double>()) : MatD(MatD::Zero(c.m, c.n))) + ad * bd;
+    const Operands o(c);
+    const MatF &a = o.a, &b = o.b, &c0 = o.c0;
+    const MatD want = o.base(c) + o.ad * o.bd;
     set_threads(1);
     set_fast_gemm(true);
     const MatF fast = run(c, a, b, c0);
@@ -125,12 +138,9 @@ TEST_CASE("product in bf16: inputs rounded to bfloat16, accumulated in float") {
       {256, 6, 256, false, true, false},   {7, 5, 3, false, false, true}};
   for (const Case& c : cases) {
     INFO(c.m, "x", c.k, "x", c.n, c.ta ? " At" : "", c.tb ? " Bt" : "", c.add ? " +=" : "");
-    const MatF a = c.ta ? MatF::Random(c.k, c.m) : MatF::Random(c.m, c.k);
-    const MatF b = c.tb ? MatF::Random(c.n, c.k) : MatF::Random(c.k, c.n);
-    const MatF c0 = MatF::Random(c.m, c.n);
-    const MatD ad = c.ta ? MatD(a.cast<double>().transpose()) : a.cast<double>();
-    const MatD bd = c.tb ? MatD(b.cast<double>().transpose()) : b.cast<double>();
-    const MatD base = c.add ? MatD(c0.cast<double>()) : MatD(MatD::Zero(c.m, c.n));
+    const Operands o(c);
+    const MatF &a = o.a, &b = o.b, &c0 = o.c0;
+    const MatD &ad = o.ad, &bd = o.bd, base = o.base(c);
     const MatD exact = base + ad * bd;
     const MatD rounded = base + ad.unaryExpr([](double x) { return to_bf16(float(x)); }) *
                                     bd.unaryExpr([](double x) { return to_bf16(float(x)); });
