@@ -1,5 +1,5 @@
-// linear forward + backward at batch 256, 256 -> 256, float, next to the raw Eigen GEMMs of
-// the same shapes (x W, g W^T, x^T g), so the engine's overhead reads as a ratio.
+// linear (and linear_relu) forward + backward at batch 256, 256 -> 256, float, next to the raw
+// Eigen GEMMs of the same shapes (x W, g W^T, x^T g), so the engine's overhead reads as a ratio.
 #include <benchmark/benchmark.h>
 
 #include "autodiff/autodiff.hpp"
@@ -35,7 +35,11 @@ BENCHMARK(BM_EigenGemms);
 
 // The engine: tape reset, input, linear forward, backward with a given cotangent (so that no
 // loss op is timed), gradients into the parameter and the input.
+// With state.range(0) = 1, linear_relu instead: what the ReLU costs beside the fused bias (the
+// bias is the product's initial C; the ReLU is one more pass over the output, and its mask one
+// select over the adjoint, as no Debian GEMM library offers an allocation-free ReLU epilogue).
 void BM_LinearForwardBackward(benchmark::State& state) {
+  const bool relu = state.range(0) == 1;
   mdpo::ad::Param<float> w("w", kIn, kOut), b("b", 1, kOut), x("x", kBatch, kIn);
   w.value.setRandom();
   b.value.setRandom();
@@ -44,14 +48,15 @@ void BM_LinearForwardBackward(benchmark::State& state) {
   mdpo::ad::Tape<float> tape;
   for (auto _ : state) {
     tape.reset();
-    auto y = mdpo::ad::linear(tape.param(x), tape.param(w), tape.param(b));
+    auto y = relu ? mdpo::ad::linear_relu(tape.param(x), tape.param(w), tape.param(b))
+                  : mdpo::ad::linear(tape.param(x), tape.param(w), tape.param(b));
     tape.backward(y, g);
     benchmark::DoNotOptimize(w.grad.data());
     benchmark::ClobberMemory();
   }
   set_counters(state);
 }
-BENCHMARK(BM_LinearForwardBackward);
+BENCHMARK(BM_LinearForwardBackward)->Arg(0)->Arg(1);
 
 }  // namespace
 
