@@ -249,8 +249,8 @@ TensorArchive TensorArchive::load(const std::string& path) {
 
 template <class T>
 void save_parameters(TensorArchive& archive, const std::string& prefix,
-                     const ParameterSet<T>& set) {
-  for (const Param<T>* p : set) {
+                     const ConstParameterList<T>& list) {
+  for (const Param<T>* p : list) {
     if (archive.contains(prefix + p->name)) {
       throw std::invalid_argument("save_parameters: two parameters named '" + prefix + p->name +
                                   "'");
@@ -310,8 +310,9 @@ template void TensorArchive::check<float>(const std::string&, Index, Index) cons
 template void TensorArchive::check<double>(const std::string&, Index, Index) const;
 template void TensorArchive::get(const std::string&, Matrix<float>&) const;
 template void TensorArchive::get(const std::string&, Matrix<double>&) const;
-template void save_parameters(TensorArchive&, const std::string&, const ParameterSet<float>&);
-template void save_parameters(TensorArchive&, const std::string&, const ParameterSet<double>&);
+template void save_parameters(TensorArchive&, const std::string&, const ConstParameterList<float>&);
+template void save_parameters(TensorArchive&, const std::string&,
+                              const ConstParameterList<double>&);
 template void load_parameters(const TensorArchive&, const std::string&, const ParameterSet<float>&);
 template void load_parameters(const TensorArchive&, const std::string&,
                               const ParameterSet<double>&);

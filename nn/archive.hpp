@@ -71,7 +71,13 @@ class TensorArchive {
 
 // Parameter sets in archives, each parameter under prefix + its name.
 template <class T>
-void save_parameters(TensorArchive& archive, const std::string& prefix, const ParameterSet<T>& set);
+void save_parameters(TensorArchive& archive, const std::string& prefix,
+                     const ConstParameterList<T>& list);
+template <class T>
+void save_parameters(TensorArchive& archive, const std::string& prefix,
+                     const ParameterSet<T>& set) {
+  save_parameters(archive, prefix, ConstParameterList<T>(set.begin(), set.end()));
+}
 // Checks every tensor (present, type, shape) before it assigns any.
 template <class T>
 void load_parameters(const TensorArchive& archive, const std::string& prefix,

@@ -50,6 +50,15 @@ ParameterSet<T> MLP<T>::parameters() {
 }
 
 template <class T>
+ConstParameterList<T> MLP<T>::parameters() const {
+  ConstParameterList<T> list;
+  for (const Linear<T>& l : layers_) {
+    for (const Param<T>* p : l.parameters()) list.push_back(p);
+  }
+  return list;
+}
+
+template <class T>
 Var<T> forward_pair(Tape<T>& t, MLP<T>& a, MLP<T>& b, Var<T> x, Grad grad) {
   return forward_pair(t, a, b, x, grad, grad);
 }

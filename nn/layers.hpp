@@ -27,6 +27,7 @@ class Linear {
 
   Var<T> operator()(Tape<T>& t, Var<T> x, bool relu, Grad grad = Grad::kTrain);
   ParameterSet<T> parameters() { return {&weight, &bias}; }
+  ConstParameterList<T> parameters() const { return {&weight, &bias}; }
   Index in() const { return weight.value.rows(); }
   Index out() const { return weight.value.cols(); }
 
@@ -43,6 +44,7 @@ class MLP {
 
   Var<T> operator()(Tape<T>& t, Var<T> x, Grad grad = Grad::kTrain);
   ParameterSet<T> parameters();
+  ConstParameterList<T> parameters() const;
   Index in() const { return layers_.front().in(); }
   Index out() const { return layers_.back().out(); }
   std::vector<Linear<T>>& layers() { return layers_; }

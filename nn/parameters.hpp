@@ -14,6 +14,10 @@ using ad::Index;
 using ad::Matrix;
 using ad::Param;
 
+// A read-only list of parameters: what saving a model needs (its const parameters()).
+template <class T>
+using ConstParameterList = std::vector<const Param<T>*>;
+
 template <class T>
 class ParameterSet {
  public:

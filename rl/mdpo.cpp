@@ -85,11 +85,12 @@ class Mdpo final : public Agent {
   }
 
   void save(nn::TensorArchive& a) const override {
-    Mdpo& self = const_cast<Mdpo&>(*this);  // parameter lists are views; nothing changes
-    nn::save_parameters(a, "", self.policy_.parameters());
-    nn::save_parameters(a, "old.", self.old_policy_.parameters());
-    nn::save_parameters(a, "", self.value_params());
-    nn::save_parameters(a, "target.", self.v_target_.parameters());
+    nn::save_parameters(a, "", policy_.parameters());
+    nn::save_parameters(a, "old.", old_policy_.parameters());
+    for (const nn::MLP<float>* net : {&q1_, &q2_, &v_}) {  // as value_params() lists them
+      nn::save_parameters(a, "", net->parameters());
+    }
+    nn::save_parameters(a, "target.", v_target_.parameters());
     a.put("log_lambda", log_lambda_.value);
     a.put_int("mdpo.grad_steps", grad_steps_);
     actor_opt_.save(a, "actor_opt");

@@ -96,6 +96,16 @@ nn::ParameterSet<T> TanhGaussianPolicy<T>::parameters() {
 }
 
 template <class T>
+nn::ConstParameterList<T> TanhGaussianPolicy<T>::parameters() const {
+  nn::ConstParameterList<T> list = trunk_.parameters();
+  for (const nn::ConstParameterList<T>& head :
+       {mu_head_.parameters(), log_std_head_.parameters()}) {
+    list.insert(list.end(), head.begin(), head.end());
+  }
+  return list;
+}
+
+template <class T>
 Var<T> squashed_log_prob_dims(Var<T> u, const PolicyDist<T>& dist) {
   return ad::tanh_gaussian_log_prob(u, dist.mu, dist.log_std);
 }

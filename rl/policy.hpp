@@ -64,6 +64,7 @@ class TanhGaussianPolicy {
                                 PolicyDist<T>& other_dist);
 
   nn::ParameterSet<T> parameters();
+  nn::ConstParameterList<T> parameters() const;
   const PolicyConfig& config() const { return config_; }
 
  private:

@@ -78,11 +78,11 @@ class Sac final : public Agent {
   }
 
   void save(nn::TensorArchive& a) const override {
-    Sac& self = const_cast<Sac&>(*this);  // parameter lists are views; nothing changes
-    nn::save_parameters(a, "", self.policy_.parameters());
-    nn::save_parameters(a, "", self.critic_params());
-    nn::save_parameters(a, "target.", self.q1_target_.parameters());
-    nn::save_parameters(a, "target.", self.q2_target_.parameters());
+    nn::save_parameters(a, "", policy_.parameters());
+    nn::save_parameters(a, "", q1_.parameters());  // the critics, as critic_params() lists them
+    nn::save_parameters(a, "", q2_.parameters());
+    nn::save_parameters(a, "target.", q1_target_.parameters());
+    nn::save_parameters(a, "target.", q2_target_.parameters());
     a.put("log_alpha", log_alpha_.value);
     actor_opt_.save(a, "actor_opt");
     critic_opt_.save(a, "critic_opt");
