@@ -351,6 +351,15 @@ std::vector<std::string> warnings(const TrainConfig& c) {
     w.push_back("--log-freq is above --total-timesteps: progress.csv stays empty");
   if (c.checkpoint_freq > c.total_timesteps)
     w.push_back("--checkpoint-freq is above --total-timesteps: the only checkpoint is the last");
+  // The policy loss c l(a~; theta) + q (lambda - c) l(a~; theta_k) has no minimum once lambda > c
+  // and pi_k is held (m > 1): it then rewards actions ever further in pi_k's tails.
+  if (c.algo != "sac" && c.old_policy_interval > 1) {
+    const double lambda0 = agent_config(c, 1, 1).coef_init;
+    if (lambda0 > c.bregman_step)
+      w.push_back("--lambda " + fmt(lambda0) + " is above --bregman-step " + fmt(c.bregman_step) +
+                  ": with pi_k held for m > 1 steps the policy loss has no minimum (measured: "
+                  "mdpo-auto, lambda 1.0, c 0.4 on InvertedPendulum-v4 diverged within 4k steps)");
+  }
   return w;
 }
 

@@ -1,6 +1,7 @@
 // `mdpo train` flags and config files: defaults, parsing, one-line errors, presets.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -170,6 +171,20 @@ TEST_CASE("config: config.json round-trips through --config, and --help lists ev
     CHECK_MESSAGE(help.find(flag) != std::string::npos, flag);
   }
   CHECK(help.find("(default: 0.99)") != std::string::npos);
+}
+
+TEST_CASE("config: warnings for runs that learn nothing or can diverge") {
+  auto warned = [](std::vector<std::string> args, const std::string& part) {
+    const std::vector<std::string> w = warnings(parse(std::move(args)));
+    return std::any_of(w.begin(), w.end(),
+                       [&](const std::string& x) { return x.find(part) != std::string::npos; });
+  };
+  CHECK(warnings(parse({})).empty());  // the defaults
+  CHECK(warned({"--lambda", "auto:1.0"}, "--lambda 1 is above --bregman-step 0.4"));
+  CHECK(warned({"--algo", "mdpo", "--lambda", "0.5"}, "is above --bregman-step"));
+  CHECK_FALSE(warned({"--lambda", "auto:1.0", "--old-policy-interval", "1"}, "bregman-step"));
+  CHECK(warnings(parse({"--preset", "mdpo-auto-released"})).empty());  // m = 1: theta_k = theta
+  CHECK(warned({"--total-timesteps", "100"}, "makes no gradient step"));
 }
 
 }  // namespace
