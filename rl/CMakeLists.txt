@@ -5,6 +5,7 @@ mdpo_add_library(rl rl
   sac.cpp
   mdpo.cpp
   config.cpp
+  config_checks.cpp
   run_files.cpp
   trainer.cpp
   counters.cpp

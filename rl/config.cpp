@@ -11,22 +11,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "autodiff/gemm.hpp"
+#include "rl/config_table.hpp"
 
 namespace mdpo::rl {
 
-namespace {
-
-// One setting: its flag name, help text, and how it reads and prints itself.
-struct Flag {
-  const char* name;
-  const char* help;
-  std::function<void(TrainConfig&, const std::string&)> set;
-  std::function<std::string(const TrainConfig&)> get;
-  bool is_switch = false;  // takes no value
-  bool saved = true;       // written into config.json
-  bool is_text = false;    // a JSON string in config.json, even if it reads as a number
-};
+namespace detail {
 
 [[noreturn]] void bad_value(const std::string& flag, const std::string& what,
                             const std::string& v) {
@@ -192,35 +181,9 @@ std::vector<Index> parse_hidden(const std::string& v) {
   return sizes;
 }
 
-void require(bool ok, const std::string& message) {
-  if (!ok) throw UsageError(message);
-}
+}  // namespace detail
 
-// Well-formed UTF-8: each lead byte followed by its continuation bytes, no overlong forms or
-// surrogates (the rules nlohmann::json enforces when it writes a string).
-bool valid_utf8(const std::string& s) {
-  for (std::size_t i = 0; i < s.size();) {
-    const auto b = static_cast<unsigned char>(s[i]);
-    const int n = b < 0x80           ? 0
-                  : (b >> 5) == 0x6  ? 1
-                  : (b >> 4) == 0xe  ? 2
-                  : (b >> 3) == 0x1e ? 3
-                                     : -1;
-    if (n < 0 || i + n >= s.size()) return false;
-    std::uint32_t cp = n == 0 ? b : b & (0x3f >> n);
-    for (int k = 1; k <= n; ++k) {
-      const auto c = static_cast<unsigned char>(s[i + k]);
-      if ((c >> 6) != 0x2) return false;
-      cp = cp << 6 | (c & 0x3f);
-    }
-    static constexpr std::uint32_t kMin[] = {0, 0x80, 0x800, 0x10000};
-    if (cp < kMin[n] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return false;
-    i += static_cast<std::size_t>(n) + 1;
-  }
-  return true;
-}
-
-}  // namespace
+using namespace detail;
 
 TrainConfig parse_train_args(const std::vector<std::string>& args) {
   TrainConfig c;
@@ -338,159 +301,6 @@ void apply_config_json(const std::string& text, const std::string& origin, Train
       throw UsageError(origin + ": " + e.what());
     }
   }
-}
-
-std::vector<std::string> warnings(const TrainConfig& c) {
-  std::vector<std::string> w;
-  if (c.learning_starts >= c.total_timesteps)
-    w.push_back("--learning-starts " + std::to_string(c.learning_starts) +
-                " is not below --total-timesteps: the run makes no gradient step");
-  if (c.eval_freq > c.total_timesteps)
-    w.push_back("--eval-freq is above --total-timesteps: the run has no evaluation");
-  if (c.log_freq > c.total_timesteps)
-    w.push_back("--log-freq is above --total-timesteps: progress.csv stays empty");
-  if (c.checkpoint_freq > c.total_timesteps)
-    w.push_back("--checkpoint-freq is above --total-timesteps: the only checkpoint is the last");
-  // The policy loss c l(a~; theta) + q (lambda - c) l(a~; theta_k) has no minimum once lambda > c
-  // and pi_k is held (m > 1): it then rewards actions ever further in pi_k's tails.
-  if (c.algo != "sac" && c.old_policy_interval > 1) {
-    const double lambda0 = agent_config(c, 1, 1).coef_init;
-    if (lambda0 > c.bregman_step)
-      w.push_back("--lambda " + fmt(lambda0) + " is above --bregman-step " + fmt(c.bregman_step) +
-                  ": with pi_k held for m > 1 steps the policy loss has no minimum (measured: "
-                  "mdpo-auto, lambda 1.0, c 0.4 on InvertedPendulum-v4 diverged within 4k steps)");
-  }
-  return w;
-}
-
-void check_resume_changes(const TrainConfig& saved, TrainConfig& now) {
-  static const std::vector<std::string> allowed = {"total-timesteps", "threads", "checkpoint-freq"};
-  std::string refused;
-  for (const Flag& f : flags()) {
-    const std::string name = f.name, was = f.get(saved), is = f.get(now);
-    if (!f.saved || name == "run-dir" || was == is) continue;
-    const std::string change = name + ": " + was + " -> " + is;
-    if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) {
-      now.resume_changes.push_back(change);
-      now.config_changed = true;
-    } else {
-      refused += (refused.empty() ? "" : ", ") + name + " (saved " + (was.empty() ? "none" : was) +
-                 ", given " + (is.empty() ? "none" : is) + ")";
-    }
-  }
-  if (!refused.empty()) {
-    throw UsageError("--resume: these flags differ from the run's config.json: " + refused +
-                     "; only total-timesteps, threads and checkpoint-freq may change on resume");
-  }
-}
-
-void finalize(TrainConfig& c) {
-  // config.json is JSON, so every setting must be text it can hold (found by tests/fuzz).
-  for (const Flag& f : flags()) {
-    require(valid_utf8(f.get(c)), "--" + std::string(f.name) + ": not valid UTF-8");
-  }
-  require(c.total_timesteps > 0, "--total-timesteps: must be positive");
-  require(c.learning_starts >= 0, "--learning-starts: must not be negative");
-  require(c.buffer_size > 0, "--buffer-size: must be positive");
-  require(c.batch_size > 0, "--batch-size: must be positive");
-  require(c.gamma > 0 && c.gamma <= 1, "--gamma: must be in (0, 1]");
-  require(c.tau > 0 && c.tau <= 1, "--tau: must be in (0, 1]");
-  require(c.policy_lr > 0 && c.q_lr > 0, "--policy-lr, --q-lr: must be positive");
-  require(c.bregman_step > 0, "--bregman-step: must be positive");
-  require(c.old_policy_interval >= 1, "--old-policy-interval: must be at least 1");
-  require(c.eval_freq > 0 && c.eval_episodes > 0, "--eval-freq, --eval-episodes: must be positive");
-  require(c.checkpoint_freq > 0 && c.log_freq > 0,
-          "--checkpoint-freq, --log-freq: must be positive");
-  require(c.threads >= 1 && c.threads <= 1024, "--threads: must be in [1, 1024]");
-  if (c.precision == "bf16") {
-    std::string why;
-    require(ad::bf16_supported(&why), why);
-  }
-  // Counts that end up in an int (episodes, m) or in an allocation: ranges a run can have.
-  require(c.eval_episodes <= 1'000'000, "--eval-episodes: must be at most 1000000");
-  require(c.old_policy_interval <= 2'000'000'000,
-          "--old-policy-interval: must be at most 2000000000");
-  require(c.batch_size <= c.buffer_size, "--batch-size: must not exceed --buffer-size");
-  require(c.pause_at >= 0, "--pause-at: must not be negative");
-  if (c.stop_at_return != "none") to_double("stop-at-return", c.stop_at_return);
-  require(c.tsallis_q >= 1 && c.tsallis_q <= 2, "--tsallis-q: must be in [1, 2]");
-  for (const Index h : parse_hidden(c.hidden)) {
-    require(h <= 100'000, "--hidden: layer sizes must be at most 100000");
-  }
-  // A flag of another algorithm is a mistake, not a setting to ignore.
-  const TrainConfig defaults;
-  require(c.algo != "sac" || c.lambda_.empty(),
-          "--lambda: is MDPO's coefficient; SAC's is --alpha");
-  require(c.algo == "sac" || c.alpha == defaults.alpha,
-          "--alpha: is SAC's coefficient; MDPO's is --lambda");
-  require(c.algo == "sac" || c.bregman == "tsallis" || c.tsallis_q == defaults.tsallis_q,
-          "--tsallis-q: needs --bregman tsallis (kl is q = 1)");
-  require(c.algo != "sac" || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
-                              c.bregman_step == defaults.bregman_step &&
-                              c.old_policy_interval == defaults.old_policy_interval &&
-                              c.policy_reg == defaults.policy_reg),
-          "--bregman, --tsallis-q, --bregman-step, --old-policy-interval, --policy-reg: MDPO's "
-          "settings, not SAC's");
-  require(c.policy_reg >= 0, "--policy-reg: must not be negative");
-  if (c.algo == "sac") {
-    parse_coef("alpha", c.alpha);
-  } else {
-    if (c.lambda_.empty()) c.lambda_ = c.algo == "mdpo" ? "0.2" : "auto";
-    const bool learned = parse_coef("lambda", c.lambda_).first;
-    require(learned == (c.algo == "mdpo-auto"),
-            c.algo == "mdpo"
-                ? "--lambda: mdpo keeps lambda fixed: give a number (mdpo-auto learns it)"
-                : "--lambda: mdpo-auto learns lambda: give auto or auto:<init>");
-  }
-  if (c.preset == "mdpo-auto-released") {
-    require(c.algo == "mdpo-auto", "--preset mdpo-auto-released: needs --algo mdpo-auto");
-    // The preset decides these: a flag that asks otherwise is refused, not overridden.
-    auto preset_sets = [&](bool keeps, const char* flag, const char* value) {
-      require(keeps, std::string("--preset mdpo-auto-released sets --") + flag + " " + value +
-                         "; drop the other value given");
-    };
-    preset_sets(c.old_policy_interval == defaults.old_policy_interval || c.old_policy_interval == 1,
-                "old-policy-interval", "1");
-    preset_sets(c.bregman_step == 0.4, "bregman-step", "0.4");
-    preset_sets(c.bregman == "kl" && c.tsallis_q == defaults.tsallis_q, "bregman", "kl");
-    c.old_policy_interval = 1;           // --sgd_steps=1: pi_k is re-copied after every step
-    c.bregman_step = 0.4;                // --klcoeff=0.4
-    c.bregman = "kl";                    // log_type = "log": Shannon log-probabilities...
-    c.old_term_scale = 2.0;              // ...with --tsallis_coeff=2.0 on the old-policy term only
-    c.deterministic_exploration = true;  // policy_tf.step(obs, deterministic=True)
-    c.timeout_terminal = true;           // plain SB2 buffer: done = terminal
-  }
-}
-
-AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
-  AgentConfig a;
-  a.obs_dim = obs_dim;
-  a.act_dim = act_dim;
-  a.hidden = parse_hidden(c.hidden);
-  a.log_std_bound = c.log_std_bound == "tanh" ? LogStdBound::kTanh : LogStdBound::kClamp;
-  a.gamma = c.gamma;
-  a.tau = c.tau;
-  a.policy_lr = c.policy_lr;
-  a.q_lr = c.q_lr;
-  a.coef_lr = 3e-4;
-  const auto [learned, value] =
-      parse_coef(c.algo == "sac" ? "alpha" : "lambda", c.algo == "sac" ? c.alpha : c.lambda_);
-  a.auto_coef = learned;
-  a.coef_init = value;
-  if (c.algo == "mdpo-auto" && c.lambda_ == "auto" && c.preset == "none") {
-    // With a real trust region (m > 1), lambda above c = 1/t_k makes the mirror-descent step
-    // unbounded (pi ~ pi_k^(1 - lambda/c) exp(Q/c)); starting at 1.0 with c = 0.4 collapses the
-    // policy within 1000 updates. Start at MDPO's fixed value instead. The released preset keeps
-    // 1.0: there m = 1 and the old-policy term is the current policy.
-    a.coef_init = 0.2;
-  }
-  a.coef_loss_form = c.coef_loss == "direct" ? CoefLossForm::kDirect : CoefLossForm::kLog;
-  a.bregman_step = c.bregman_step;
-  a.policy_reg = c.policy_reg;
-  a.tsallis_q = c.bregman == "tsallis" ? c.tsallis_q : 1.0;
-  a.old_term_scale = c.old_term_scale >= 0 ? c.old_term_scale : a.tsallis_q;
-  a.old_policy_interval = static_cast<int>(c.old_policy_interval);
-  return a;
 }
 
 std::string config_json(const TrainConfig& c) {
