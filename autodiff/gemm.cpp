@@ -70,6 +70,24 @@ float* transpose_scratch(int slot, Index size) {
   return v.data();
 }
 
+// A transposed operand made a dense plain one in this thread's scratch: A stored k x m (leading
+// dimension lda) becomes m x k, B stored n x k becomes k x n, their leading dimensions m and k.
+void untranspose(const float*& a, Index& lda, bool ta, const float*& b, Index& ldb, bool tb,
+                 Index m, Index k, Index n) {
+  if (ta) {
+    float* t = transpose_scratch(0, m * k);
+    libxsmm_otrans(t, a, sizeof(float), k, m, lda, m);
+    a = t;
+    lda = m;
+  }
+  if (tb) {
+    float* t = transpose_scratch(1, k * n);
+    libxsmm_otrans(t, b, sizeof(float), n, k, ldb, k);
+    b = t;
+    ldb = k;
+  }
+}
+
 // Where Eigen wins (bench_gemm, 1 thread): a single output column (a matrix-vector product), and
 // Aᵀ B with few output columns, where the copy of A costs more than the product saves.
 bool eigen_is_faster(bool ta, Index n) { return n < 2 || (ta && n < 16); }
@@ -135,18 +153,8 @@ bool bf16_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, const fl
   const libxsmm_bsmmfunction kernel =
       libxsmm_bsmmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, &flags, nullptr);
   if (!kernel) return false;
-  if (ta) {  // transposed first by libxsmm (fast), then converted in order (vectorized)
-    float* t = transpose_scratch(0, m * k);
-    libxsmm_otrans(t, a, sizeof(float), k, m, lda, m);
-    a = t;
-    lda = m;
-  }
-  if (tb) {
-    float* t = transpose_scratch(1, k * n);
-    libxsmm_otrans(t, b, sizeof(float), n, k, ldb, k);
-    b = t;
-    ldb = k;
-  }
+  // Transposed first by libxsmm (fast), then converted in order (vectorized).
+  untranspose(a, lda, ta, b, ldb, tb, m, k, n);
   std::uint32_t* av = bf16_scratch(0, m * k2 / 2);
   auto* bv = reinterpret_cast<std::uint16_t*>(bf16_scratch(1, (k2 * n + 1) / 2));
   a_to_vnni(av, a, lda, m, k);
@@ -172,16 +180,7 @@ bool detail::fast_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, 
   const libxsmm_smmfunction kernel =
       libxsmm_smmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, nullptr, nullptr);
   if (!kernel) return false;
-  if (ta) {  // stored k x m (leading dimension lda) -> m x k
-    float* t = transpose_scratch(0, m * k);
-    libxsmm_otrans(t, a, sizeof(float), k, m, lda, m);
-    a = t;
-  }
-  if (tb) {  // stored n x k -> k x n
-    float* t = transpose_scratch(1, k * n);
-    libxsmm_otrans(t, b, sizeof(float), n, k, ldb, k);
-    b = t;
-  }
+  untranspose(a, lda, ta, b, ldb, tb, m, k, n);
   kernel(a, b, c);
   return true;
 }
