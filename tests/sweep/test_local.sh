@@ -28,11 +28,22 @@ expect_error '{"algorithms": ' "Expecting value"
 
 "$root/scripts/sweep" local "$here/tiny.json" --dir "$d" --jobs 2 > "$work/first.log" 2>&1 &
 runner=$!
-# Stop once a run finished and another has a checkpoint but no status yet.
-for _ in $(seq 600); do
+# A run that has a checkpoint, no policy.bin (written at its end) and is still in its first half:
+# stopping now leaves it far from finishing, so it must resume (a run about to finish could reach
+# its end between this check and the SIGTERM, and then nothing would be left to resume).
+early_run() {
+  local r last
+  for r in "$d"/runs/*/; do
+    [[ -f $r/checkpoint.bin && ! -f $r/policy.bin && -f $r/progress.csv ]] || continue
+    last=$(tail -n 1 "$r/progress.csv" | cut -d, -f1)
+    [[ $last =~ ^[0-9]+$ ]] && (( last <= 2000 )) && return 0
+  done
+  return 1
+}
+# Stop once a run finished and another is early in its run with a checkpoint.
+for _ in $(seq 1200); do
   statuses=$( (ls "$d/status" 2> /dev/null || true) | wc -l)
-  checkpoints=$( (ls "$d"/runs/*/checkpoint.bin 2> /dev/null || true) | wc -l)
-  if (( statuses >= 1 && checkpoints > statuses )); then break; fi
+  if (( statuses >= 1 )) && early_run; then break; fi
   sleep 0.05
 done
 started=$(ls "$d/runs")
