@@ -117,9 +117,14 @@ void exec_best_variant(char** argv) {
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return;
   __builtin_cpu_init();
-  const std::pair<const char*, bool> levels[] = {
-      {"x86-64-v4", __builtin_cpu_supports("x86-64-v4")},
-      {"x86-64-v3", __builtin_cpu_supports("x86-64-v3")}};
+  // The levels by their defining features (clang 14 knows no "x86-64-v3" here; F16C, MOVBE,
+  // LZCNT and XSAVE, also in v3, come with AVX2 + BMI2 + FMA on every CPU that has those).
+  const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("bmi") &&
+                  __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("fma");
+  const bool v4 = v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                  __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+                  __builtin_cpu_supports("avx512vl");
+  const std::pair<const char*, bool> levels[] = {{"x86-64-v4", v4}, {"x86-64-v3", v3}};
   for (const auto& [level, runs_here] : levels) {
     const std::string variant = self.string() + "-" + level;
     if (runs_here && ::access(variant.c_str(), X_OK) == 0) {

@@ -195,9 +195,11 @@ TEST_CASE("truncation, not termination, at step 1000") {
 }
 
 TEST_CASE("reset noise: within its bounds, reproducible per seed, continuing without one") {
-  for (auto [id, noise] : {std::pair<const char*, double>{"Walker2d-v4", 5e-3},
-                           {"Hopper-v4", 5e-3},
-                           {"InvertedPendulum-v4", 1e-2}}) {
+  for (auto task : {std::pair<const char*, double>{"Walker2d-v4", 5e-3},
+                    {"Hopper-v4", 5e-3},
+                    {"InvertedPendulum-v4", 1e-2}}) {
+    const char* id = task.first;  // named, not bound: doctest's macros capture it (clang 14)
+    const double noise = task.second;
     INFO(std::string(id));
     auto e = make(id);
     const mjModel* m = e->model();

@@ -230,11 +230,15 @@ TEST_CASE("Reacher: obs layout, the distance read before the step, goal inside 0
 }
 
 TEST_CASE("reset noise: uniform on qpos, normal (scale 0.1) on qvel where Gym draws it so") {
-  for (auto [id, qpos_noise, normal] : {std::tuple{"HalfCheetah-v4", 0.1, true},
-                                        {"Ant-v4", 0.1, true},
-                                        {"InvertedDoublePendulum-v4", 0.1, true},
-                                        {"Humanoid-v4", 0.01, false},
-                                        {"Swimmer-v4", 0.1, false}}) {
+  for (auto task : {std::tuple{"HalfCheetah-v4", 0.1, true},
+                    {"Ant-v4", 0.1, true},
+                    {"InvertedDoublePendulum-v4", 0.1, true},
+                    {"Humanoid-v4", 0.01, false},
+                    {"Swimmer-v4", 0.1, false}}) {
+    // Named, not bound: doctest's macros capture them in lambdas (clang 14).
+    const char* id = std::get<0>(task);
+    const double qpos_noise = std::get<1>(task);
+    const bool normal = std::get<2>(task);
     INFO(id);
     auto e = make(id);
     const mjModel* m = e->model();

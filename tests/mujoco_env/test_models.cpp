@@ -77,7 +77,10 @@ void check_model(const std::string& task, const std::string& model_file) {
   for (std::size_t i = 0; i < want.size(); ++i) {
     INFO(task << ": record " << want[i].head);
     REQUIRE(got[i].head == want[i].head);
-    for (const auto& [key, value] : want[i].fields) {
+    for (const auto& field : want[i].fields) {
+      // Named, not a structured binding: doctest's macros capture them in lambdas (clang 14).
+      const std::string& key = field.first;
+      const auto& value = field.second;
       if (is_name(key)) continue;
       INFO("field " << key);
       REQUIRE(got[i].fields.count(key) == 1);
