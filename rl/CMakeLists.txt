@@ -6,6 +6,7 @@ mdpo_add_library(rl rl
   mdpo.cpp
   config.cpp
   config_checks.cpp
+  config_json.cpp
   run_files.cpp
   trainer.cpp
   counters.cpp
@@ -26,7 +27,7 @@ if(NOT git_commit)
   set(git_commit unknown)
 endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
-set_source_files_properties(config.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(config_json.cpp PROPERTIES COMPILE_DEFINITIONS
   "MDPO_VERSION=\"${PROJECT_VERSION}\";MDPO_GIT_COMMIT=\"${git_commit}\";MDPO_BUILD_FLAGS=\"${CMAKE_BUILD_TYPE} native=${MDPO_NATIVE} sanitize=${MDPO_SANITIZE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}}\"")
 
 add_executable(mdpo main.cpp)

@@ -5,10 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "rl/config_table.hpp"
@@ -38,13 +35,49 @@ double to_double(const std::string& flag, const std::string& v) {
   return x;
 }
 
-std::string one_of(const std::string& flag, const std::string& v,
-                   std::initializer_list<const char*> ok) {
-  std::string list;
-  for (const char* o : ok) {
-    if (v == o) return v;
-    list += std::string(list.empty() ? "" : ", ") + o;
+// The names of each enumerated setting, as flags and config.json spell them.
+template <class E>
+struct Named {
+  E value;
+  const char* name;
+};
+constexpr Named<Algo> kAlgos[] = {
+    {Algo::kSac, "sac"}, {Algo::kMdpo, "mdpo"}, {Algo::kMdpoAuto, "mdpo-auto"}};
+constexpr Named<Bregman> kBregmans[] = {{Bregman::kKl, "kl"}, {Bregman::kTsallis, "tsallis"}};
+constexpr Named<Preset> kPresets[] = {{Preset::kNone, "none"},
+                                      {Preset::kMdpoAutoReleased, "mdpo-auto-released"}};
+constexpr Named<ad::Precision> kPrecisions[] = {{ad::Precision::fp32, "fp32"},
+                                                {ad::Precision::bf16, "bf16"}};
+constexpr Named<LogStdBound> kLogStdBounds[] = {{LogStdBound::kClamp, "clamp"},
+                                                {LogStdBound::kTanh, "tanh"}};
+constexpr Named<CoefLossForm> kCoefLosses[] = {{CoefLossForm::kLog, "log"},
+                                               {CoefLossForm::kDirect, "direct"}};
+
+template <class E, std::size_t N>
+const char* name_in(const Named<E> (&names)[N], E e) {
+  for (const Named<E>& n : names) {
+    if (n.value == e) return n.name;
   }
+  return "?";
+}
+
+template <class E, std::size_t N>
+bool find_in(const Named<E> (&names)[N], const std::string& v, E& e) {
+  for (const Named<E>& n : names) {
+    if (v == n.name) {
+      e = n.value;
+      return true;
+    }
+  }
+  return false;
+}
+
+template <class E, std::size_t N>
+E one_of(const char* flag, const std::string& v, const Named<E> (&names)[N]) {
+  E e{};
+  if (find_in(names, v, e)) return e;
+  std::string list;
+  for (const Named<E>& n : names) list += std::string(list.empty() ? "" : ", ") + n.name;
   bad_value(flag, "one of " + list, v);
 }
 
@@ -73,17 +106,22 @@ std::string fmt(double v) {
     flag, help, [](TrainConfig& c, const std::string& v) { c.field = v; }, \
         [](const TrainConfig& c) { return c.field; }, false, true, true    \
   }
-#define MDPO_ENUM(field, flag, help, ...)                                                       \
+#define MDPO_ENUM(field, flag, help, names)                                                     \
   {                                                                                             \
-    flag, help,                                                                                 \
-        [](TrainConfig& c, const std::string& v) { c.field = one_of(flag, v, {__VA_ARGS__}); }, \
-        [](const TrainConfig& c) { return c.field; }, false, true, true                         \
+    flag, help, [](TrainConfig& c, const std::string& v) { c.field = one_of(flag, v, names); }, \
+        [](const TrainConfig& c) { return std::string(name_in(names, c.field)); }, false, true, \
+        true                                                                                    \
   }
+
+std::string coef_text(const Coefficient& k) {
+  if (!k.learned) return fmt(*k.value);
+  return k.value ? "auto:" + fmt(*k.value) : "auto";
+}
 
 const std::vector<Flag>& flags() {
   static const std::vector<Flag> table = {
       MDPO_ENUM(algo, "algo", "algorithm: sac, mdpo (fixed lambda) or mdpo-auto (learned lambda)",
-                "sac", "mdpo", "mdpo-auto"),
+                kAlgos),
       MDPO_STR(env, "env", "Gym id of the task"),
       {"seed", "the seed every random stream derives from",
        [](TrainConfig& c, const std::string& v) {
@@ -100,12 +138,19 @@ const std::vector<Flag>& flags() {
       MDPO_NUM(tau, "tau", "Polyak coefficient of the target networks"),
       MDPO_NUM(policy_lr, "policy-lr", "Adam learning rate of the policy"),
       MDPO_NUM(q_lr, "q-lr", "Adam learning rate of the critics"),
-      MDPO_STR(alpha, "alpha", "SAC's entropy coefficient: a number, or auto[:init] (init 1.0)"),
-      MDPO_STR(lambda_, "lambda",
-               "MDPO's entropy coefficient: a number (mdpo), or auto[:init] (mdpo-auto; init 0.2, "
-               "1.0 in the released preset)"),
-      MDPO_ENUM(bregman, "bregman", "mirror-descent divergence: kl (q = 1) or tsallis", "kl",
-                "tsallis"),
+      {"alpha", "SAC's entropy coefficient: a number, or auto[:init] (init 1.0)",
+       [](TrainConfig& c, const std::string& v) { c.alpha = parse_coef("alpha", v); },
+       [](const TrainConfig& c) { return coef_text(c.alpha); }, false, true, true},
+      {"lambda",
+       "MDPO's entropy coefficient: a number (mdpo), or auto[:init] (mdpo-auto; init 0.2, 1.0 in "
+       "the released preset)",
+       [](TrainConfig& c, const std::string& v) {
+         c.lambda_.reset();  // "" (SAC's config.json): not given
+         if (!v.empty()) c.lambda_ = parse_coef("lambda", v);
+       },
+       [](const TrainConfig& c) { return c.lambda_ ? coef_text(*c.lambda_) : std::string(); },
+       false, true, true},
+      MDPO_ENUM(bregman, "bregman", "mirror-descent divergence: kl (q = 1) or tsallis", kBregmans),
       MDPO_NUM(tsallis_q, "tsallis-q",
                "q of the Tsallis q-logarithm, in [1, 2] (with --bregman tsallis)"),
       MDPO_NUM(bregman_step, "bregman-step", "Bregman step size c = 1/t_k"),
@@ -115,23 +160,31 @@ const std::vector<Flag>& flags() {
                "MDPO's weight of the regularizer mean(mu^2) + mean(log_std^2) in the policy loss "
                "(the released code's 1e-3; 0: none)"),
       MDPO_ENUM(preset, "preset",
-                "none, or mdpo-auto-released (the released MDPO-Auto code's settings)", "none",
-                "mdpo-auto-released"),
+                "none, or mdpo-auto-released (the released MDPO-Auto code's settings)", kPresets),
       MDPO_INT(threads, "threads", "threads of the gradient step's matrix products"),
       MDPO_ENUM(precision, "precision",
                 "fp32, or bf16: matrix products take bfloat16 inputs and accumulate in float "
                 "(needs AVX-512 BF16 or AMX)",
-                "fp32", "bf16"),
+                kPrecisions),
       MDPO_STR(run_dir, "run-dir", "output folder (default runs/{env}__{algo}__{seed}__{time})"),
       MDPO_INT(eval_freq, "eval-freq", "env steps between evaluations"),
       MDPO_INT(eval_episodes, "eval-episodes", "deterministic episodes per evaluation"),
-      MDPO_STR(stop_at_return, "stop-at-return",
-               "end the run at the first evaluation whose mean return reaches this (none: never)"),
+      {"stop-at-return",
+       "end the run at the first evaluation whose mean return reaches this (none: never)",
+       [](TrainConfig& c, const std::string& v) {
+         c.stop_at_return.reset();
+         if (v != "none") c.stop_at_return = to_double("stop-at-return", v);
+       },
+       [](const TrainConfig& c) {
+         return c.stop_at_return ? fmt(*c.stop_at_return) : std::string("none");
+       },
+       false, true, true},
       MDPO_INT(checkpoint_freq, "checkpoint-freq", "env steps between checkpoints"),
       MDPO_INT(log_freq, "log-freq", "env steps between rows of progress.csv"),
       {"resume", "continue the run in --run-dir from its latest checkpoint",
        [](TrainConfig& c, const std::string& v) {
-         c.resume = one_of("resume", v, {"true", "false"}) == "true";
+         constexpr Named<bool> kBools[] = {{true, "true"}, {false, "false"}};
+         c.resume = one_of("resume", v, kBools);
        },
        [](const TrainConfig& c) { return std::string(c.resume ? "true" : "false"); }, true, false},
       {"pause-at",
@@ -139,11 +192,13 @@ const std::vector<Flag>& flags() {
        "never; not saved in config.json)",
        [](TrainConfig& c, const std::string& v) { c.pause_at = to_int("pause-at", v); },
        [](const TrainConfig& c) { return std::to_string(c.pause_at); }, false, false},
-      MDPO_STR(hidden, "hidden", "hidden layer sizes of every network, comma-separated"),
+      {"hidden", "hidden layer sizes of every network, comma-separated",
+       [](TrainConfig& c, const std::string& v) { c.hidden = parse_hidden(v); },
+       [](const TrainConfig& c) { return hidden_text(c.hidden); }, false, true, true},
       MDPO_ENUM(log_std_bound, "log-std-bound", "clamp ([-20, 2], SB3) or tanh ([-5, 2], CleanRL)",
-                "clamp", "tanh"),
+                kLogStdBounds),
       MDPO_ENUM(coef_loss, "coef-loss",
-                "entropy coefficient loss: log (-log c (log pi + H)) or direct", "log", "direct"),
+                "entropy coefficient loss: log (-log c (log pi + H)) or direct", kCoefLosses),
   };
   return table;
 }
@@ -155,9 +210,8 @@ const Flag& find_flag(const std::string& name) {
   throw UsageError("unknown flag --" + name + " (see mdpo train --help)");
 }
 
-// "auto", "auto:0.25" or a number: {learned, value}.
-std::pair<bool, double> parse_coef(const std::string& flag, const std::string& v) {
-  if (v == "auto") return {true, 1.0};
+Coefficient parse_coef(const std::string& flag, const std::string& v) {
+  if (v == "auto") return {true, std::nullopt};
   if (v.rfind("auto:", 0) == 0) {
     const double x = to_double(flag, v.substr(5));
     if (!(x > 0)) bad_value(flag, "auto:<positive number>", v);
@@ -167,6 +221,10 @@ std::pair<bool, double> parse_coef(const std::string& flag, const std::string& v
   if (!(x >= 0)) bad_value(flag, "a non-negative number or auto[:init]", v);
   return {false, x};
 }
+
+}  // namespace detail
+
+using namespace detail;
 
 std::vector<Index> parse_hidden(const std::string& v) {
   std::vector<Index> sizes;
@@ -181,9 +239,40 @@ std::vector<Index> parse_hidden(const std::string& v) {
   return sizes;
 }
 
-}  // namespace detail
+std::string hidden_text(const std::vector<Index>& h) {
+  std::string s;
+  for (const Index n : h) s += (s.empty() ? "" : ",") + std::to_string(n);
+  return s;
+}
 
-using namespace detail;
+const char* name_of(Algo a) { return name_in(kAlgos, a); }
+const char* name_of(LogStdBound b) { return name_in(kLogStdBounds, b); }
+bool from_name(const std::string& name, Algo& a) { return find_in(kAlgos, name, a); }
+bool from_name(const std::string& name, LogStdBound& b) { return find_in(kLogStdBounds, name, b); }
+
+// The decisions beside the flags. MDPO-Auto's lambda starts at 0.2, MDPO's fixed value: with a
+// real trust region (m > 1), lambda above c = 1/t_k makes the mirror-descent step unbounded
+// (pi ~ pi_k^(1 - lambda/c) exp(Q/c)); starting at 1.0 with c = 0.4 collapses the policy within
+// 1000 updates. The released preset starts at 1.0: there m = 1 and the old-policy term is the
+// current policy. SAC's alpha starts at 1.0 (SB3).
+Coefficient detail::default_lambda(Algo a) {
+  return a == Algo::kMdpo ? Coefficient{false, 0.2} : Coefficient{};  // mdpo: fixed at 0.2
+}
+
+double initial_coef(const TrainConfig& c) {
+  const Coefficient k = c.algo == Algo::kSac ? c.alpha : c.lambda_.value_or(default_lambda(c.algo));
+  if (k.value) return *k.value;
+  if (c.algo == Algo::kMdpoAuto && c.preset == Preset::kNone) return 0.2;
+  return 1.0;
+}
+
+// KL is the q-logarithm with q = 1.
+double q_log_q(const TrainConfig& c) { return c.bregman == Bregman::kTsallis ? c.tsallis_q : 1.0; }
+
+// q (Eq. 7), unless the preset set the released code's 2.0 on the old-policy term only.
+double old_term_scale(const TrainConfig& c) {
+  return c.old_term_scale >= 0 ? c.old_term_scale : q_log_q(c);
+}
 
 TrainConfig parse_train_args(const std::vector<std::string>& args) {
   TrainConfig c;
@@ -219,101 +308,6 @@ TrainConfig parse_train_args(const std::vector<std::string>& args) {
   if (config_given) apply_config_file(config_file, c);
   for (const auto& [name, value] : given) find_flag(name).set(c, value);
   return c;
-}
-
-namespace {
-
-nlohmann::json settings_json(const TrainConfig& c) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const Flag& f : flags()) {
-    if (!f.saved) continue;
-    const std::string v = f.get(c);
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (f.is_switch) {
-      j[f.name] = v == "true";
-    } else if (f.is_text) {  // --run-dir 1e5 stays "1e5" (found by tests/fuzz/fuzz_flags)
-      j[f.name] = v;
-    } else if (!v.empty() && !*end && v.find_first_not_of("0123456789-") == std::string::npos) {
-      j[f.name] = std::stoll(v);
-    } else if (!v.empty() && !*end) {
-      j[f.name] = x;
-    } else {
-      j[f.name] = v;
-    }
-  }
-  return j;
-}
-
-}  // namespace
-
-void apply_config_file(const std::string& path, TrainConfig& c) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw UsageError("--config " + path + ": is a folder, not a JSON file");
-  std::ifstream in(path);
-  if (!in) throw UsageError("--config " + path + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  apply_config_json(text.str(), "--config " + path, c);
-}
-
-void apply_config_json(const std::string& text, const std::string& origin, TrainConfig& c) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw UsageError(origin + ": not valid JSON (" + e.what() + ")");
-  }
-  if (j.is_object() && j.contains("settings") && j["settings"].is_object()) {  // a run's
-    if (j.contains("resume_changes") && j["resume_changes"].is_array()) {
-      c.resume_changes.clear();
-      for (const auto& x : j["resume_changes"]) {
-        if (x.is_string()) c.resume_changes.push_back(x.get<std::string>());
-      }
-    }
-    j = j["settings"];
-  }
-  if (!j.is_object()) throw UsageError(origin + ": expected a JSON object of flag names to values");
-  for (const auto& [key, value] : j.items()) {
-    const Flag* flag = nullptr;
-    for (const Flag& f : flags()) {
-      if (key == f.name) flag = &f;
-    }
-    if (!flag) throw UsageError(origin + ": unknown key '" + key + "'");
-    std::string v;
-    if (value.is_string()) {
-      v = value.get<std::string>();
-    } else if (value.is_boolean()) {
-      v = value.get<bool>() ? "true" : "false";
-    } else if (value.is_number_unsigned()) {
-      v = std::to_string(value.get<std::uint64_t>());  // read as the flag reads it: range-checked
-    } else if (value.is_number_integer()) {
-      v = std::to_string(value.get<std::int64_t>());
-    } else if (value.is_number()) {
-      v = fmt(value.get<double>());
-    } else {
-      throw UsageError(origin + ": key '" + key + "' needs a string, number or boolean");
-    }
-    try {
-      flag->set(c, v);
-    } catch (const UsageError& e) {
-      throw UsageError(origin + ": " + e.what());
-    }
-  }
-}
-
-std::string config_json(const TrainConfig& c) {
-  nlohmann::json j;
-  j["settings"] = settings_json(c);
-  j["effective"] = {{"deterministic_exploration", c.deterministic_exploration},
-                    {"timeout_terminal", c.timeout_terminal},
-                    {"old_term_scale", agent_config(c, 1, 1).old_term_scale},
-                    {"q_log_q", agent_config(c, 1, 1).tsallis_q}};
-  if (!c.resume_changes.empty()) j["resume_changes"] = c.resume_changes;
-  j["mdpo"] = {
-      {"version", MDPO_VERSION}, {"git_commit", MDPO_GIT_COMMIT}, {"build", MDPO_BUILD_FLAGS}};
-  return j.dump(2) + "\n";
 }
 
 std::string train_help() {

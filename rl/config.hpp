@@ -3,10 +3,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "autodiff/gemm.hpp"
 #include "rl/algorithms.hpp"
 
 namespace mdpo::rl {
@@ -17,8 +19,21 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+enum class Algo { kSac, kMdpo, kMdpoAuto };
+enum class Bregman { kKl, kTsallis };
+enum class Preset { kNone, kMdpoAutoReleased };
+
+// An entropy coefficient as its flag gives it: learned ("auto", "auto:0.25") or fixed ("0.2").
+// value: the fixed value, or the initial one; none: the default (initial_coef).
+struct Coefficient {
+  bool learned = true;
+  std::optional<double> value;
+  bool operator==(const Coefficient& o) const { return learned == o.learned && value == o.value; }
+};
+
+// Every setting, typed: each flag is parsed once, into its field, when it is read.
 struct TrainConfig {
-  std::string algo = "mdpo-auto";  // sac | mdpo | mdpo-auto
+  Algo algo = Algo::kMdpoAuto;
   std::string env = "Walker2d-v4";
   std::uint64_t seed = 0;
   std::int64_t total_timesteps = 1'000'000;
@@ -29,31 +44,31 @@ struct TrainConfig {
   double tau = 0.005;
   double policy_lr = 3e-4;
   double q_lr = 3e-4;
-  std::string alpha = "auto";  // SAC: a number, or auto[:init]
-  std::string lambda_;         // MDPO: a number (mdpo, default 0.2), or auto[:init] (mdpo-auto)
-  std::string bregman = "kl";  // kl | tsallis
-  double tsallis_q = 2.0;      // q with --bregman tsallis
-  double bregman_step = 0.4;   // c = 1/t_k
+  Coefficient alpha;                   // SAC's
+  std::optional<Coefficient> lambda_;  // MDPO's; none: 0.2 for mdpo, auto for mdpo-auto (finalize)
+  Bregman bregman = Bregman::kKl;
+  double tsallis_q = 2.0;                   // q with --bregman tsallis
+  double bregman_step = 0.4;                // c = 1/t_k
   std::int64_t old_policy_interval = 1000;  // m
   double policy_reg = 1e-3;  // MDPO: weight of mean(mu^2) + mean(log_std^2) (the released code's)
-  std::string preset = "none";  // none | mdpo-auto-released
+  Preset preset = Preset::kNone;
   std::int64_t threads = 1;
-  std::string precision = "fp32";  // fp32 | bf16 (the matrix products' inputs)
-  std::string run_dir;             // default runs/{env}__{algo}__{seed}__{time}
+  ad::Precision precision = ad::Precision::fp32;  // of the matrix products' inputs
+  std::string run_dir;                            // default runs/{env}__{algo}__{seed}__{time}
   std::int64_t eval_freq = 5000;
   std::int64_t eval_episodes = 10;
   // End the run (finished, policy.bin written) at the first evaluation whose mean return reaches
   // this: SB3's StopTrainingOnRewardThreshold. "none": train for total_timesteps.
-  std::string stop_at_return = "none";
+  std::optional<double> stop_at_return;
   std::int64_t checkpoint_freq = 50'000;
   std::int64_t log_freq = 1000;
   bool resume = false;
   // Not a setting (never saved, so a resumed run goes on to total_timesteps): stop at this
   // step with a checkpoint and exit 0 as paused; 0 = never. Staged sweeps use it.
   std::int64_t pause_at = 0;
-  std::string hidden = "256,256";
-  std::string log_std_bound = "clamp";  // clamp | tanh
-  std::string coef_loss = "log";        // log | direct
+  std::vector<Index> hidden = {256, 256};
+  LogStdBound log_std_bound = LogStdBound::kClamp;
+  CoefLossForm coef_loss = CoefLossForm::kLog;
   // Set by presets (no flag): the released code's behaviour.
   bool deterministic_exploration = false;
   bool timeout_terminal = false;
@@ -84,10 +99,28 @@ void check_resume_changes(const TrainConfig& saved, TrainConfig& now);
 // Settings that are legal but probably not meant (a run that learns nothing): one line each.
 std::vector<std::string> warnings(const TrainConfig& c);
 
-// Checks ranges and applies the preset; throws UsageError.
+// Checks ranges and applies the defaults that depend on other flags and the preset; throws
+// UsageError.
 void finalize(TrainConfig& c);
 
-// The agent's settings for an environment with these sizes.
+// The decisions a finalized config implies (config.cpp, beside the flag table): the entropy
+// coefficient's initial (or fixed) value, the q of the q-logarithm, and the factor on the
+// old-policy term.
+double initial_coef(const TrainConfig& c);
+double q_log_q(const TrainConfig& c);
+double old_term_scale(const TrainConfig& c);
+
+// The agent's settings for an environment with these sizes: a projection of c.
 AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim);
+
+// The names flags, config.json and policy files give the enumerated settings; from_name is false
+// for a name not in the set.
+const char* name_of(Algo a);
+const char* name_of(LogStdBound b);
+bool from_name(const std::string& name, Algo& a);
+bool from_name(const std::string& name, LogStdBound& b);
+// "256,256": positive sizes, comma-separated; throws UsageError naming --hidden.
+std::vector<Index> parse_hidden(const std::string& v);
+std::string hidden_text(const std::vector<Index>& h);
 
 }  // namespace mdpo::rl

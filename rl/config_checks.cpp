@@ -59,8 +59,8 @@ std::vector<std::string> warnings(const TrainConfig& c) {
     w.push_back("--checkpoint-freq is above --total-timesteps: the only checkpoint is the last");
   // The policy loss c l(a~; theta) + q (lambda - c) l(a~; theta_k) has no minimum once lambda > c
   // and pi_k is held (m > 1): it then rewards actions ever further in pi_k's tails.
-  if (c.algo != "sac" && c.old_policy_interval > 1) {
-    const double lambda0 = agent_config(c, 1, 1).coef_init;
+  if (c.algo != Algo::kSac && c.old_policy_interval > 1) {
+    const double lambda0 = initial_coef(c);
     if (lambda0 > c.bregman_step)
       w.push_back("--lambda " + fmt(lambda0) + " is above --bregman-step " + fmt(c.bregman_step) +
                   ": with pi_k held for m > 1 steps the policy loss has no minimum (measured: "
@@ -108,7 +108,7 @@ void finalize(TrainConfig& c) {
   require(c.checkpoint_freq > 0 && c.log_freq > 0,
           "--checkpoint-freq, --log-freq: must be positive");
   require(c.threads >= 1 && c.threads <= 1024, "--threads: must be in [1, 1024]");
-  if (c.precision == "bf16") {
+  if (c.precision == ad::Precision::bf16) {
     std::string why;
     require(ad::bf16_supported(&why), why);
   }
@@ -118,38 +118,33 @@ void finalize(TrainConfig& c) {
           "--old-policy-interval: must be at most 2000000000");
   require(c.batch_size <= c.buffer_size, "--batch-size: must not exceed --buffer-size");
   require(c.pause_at >= 0, "--pause-at: must not be negative");
-  if (c.stop_at_return != "none") to_double("stop-at-return", c.stop_at_return);
   require(c.tsallis_q >= 1 && c.tsallis_q <= 2, "--tsallis-q: must be in [1, 2]");
-  for (const Index h : parse_hidden(c.hidden)) {
+  for (const Index h : c.hidden) {
     require(h <= 100'000, "--hidden: layer sizes must be at most 100000");
   }
   // A flag of another algorithm is a mistake, not a setting to ignore.
   const TrainConfig defaults;
-  require(c.algo != "sac" || c.lambda_.empty(),
-          "--lambda: is MDPO's coefficient; SAC's is --alpha");
-  require(c.algo == "sac" || c.alpha == defaults.alpha,
-          "--alpha: is SAC's coefficient; MDPO's is --lambda");
-  require(c.algo == "sac" || c.bregman == "tsallis" || c.tsallis_q == defaults.tsallis_q,
+  const bool sac = c.algo == Algo::kSac;
+  require(!sac || !c.lambda_, "--lambda: is MDPO's coefficient; SAC's is --alpha");
+  require(sac || c.alpha == defaults.alpha, "--alpha: is SAC's coefficient; MDPO's is --lambda");
+  require(sac || c.bregman == Bregman::kTsallis || c.tsallis_q == defaults.tsallis_q,
           "--tsallis-q: needs --bregman tsallis (kl is q = 1)");
-  require(c.algo != "sac" || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
-                              c.bregman_step == defaults.bregman_step &&
-                              c.old_policy_interval == defaults.old_policy_interval &&
-                              c.policy_reg == defaults.policy_reg),
+  require(!sac || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
+                   c.bregman_step == defaults.bregman_step &&
+                   c.old_policy_interval == defaults.old_policy_interval &&
+                   c.policy_reg == defaults.policy_reg),
           "--bregman, --tsallis-q, --bregman-step, --old-policy-interval, --policy-reg: MDPO's "
           "settings, not SAC's");
   require(c.policy_reg >= 0, "--policy-reg: must not be negative");
-  if (c.algo == "sac") {
-    parse_coef("alpha", c.alpha);
-  } else {
-    if (c.lambda_.empty()) c.lambda_ = c.algo == "mdpo" ? "0.2" : "auto";
-    const bool learned = parse_coef("lambda", c.lambda_).first;
-    require(learned == (c.algo == "mdpo-auto"),
-            c.algo == "mdpo"
+  if (!sac) {
+    if (!c.lambda_) c.lambda_ = default_lambda(c.algo);
+    require(c.lambda_->learned == (c.algo == Algo::kMdpoAuto),
+            c.algo == Algo::kMdpo
                 ? "--lambda: mdpo keeps lambda fixed: give a number (mdpo-auto learns it)"
                 : "--lambda: mdpo-auto learns lambda: give auto or auto:<init>");
   }
-  if (c.preset == "mdpo-auto-released") {
-    require(c.algo == "mdpo-auto", "--preset mdpo-auto-released: needs --algo mdpo-auto");
+  if (c.preset == Preset::kMdpoAutoReleased) {
+    require(c.algo == Algo::kMdpoAuto, "--preset mdpo-auto-released: needs --algo mdpo-auto");
     // The preset decides these: a flag that asks otherwise is refused, not overridden.
     auto preset_sets = [&](bool keeps, const char* flag, const char* value) {
       require(keeps, std::string("--preset mdpo-auto-released sets --") + flag + " " + value +
@@ -158,10 +153,10 @@ void finalize(TrainConfig& c) {
     preset_sets(c.old_policy_interval == defaults.old_policy_interval || c.old_policy_interval == 1,
                 "old-policy-interval", "1");
     preset_sets(c.bregman_step == 0.4, "bregman-step", "0.4");
-    preset_sets(c.bregman == "kl" && c.tsallis_q == defaults.tsallis_q, "bregman", "kl");
+    preset_sets(c.bregman == Bregman::kKl && c.tsallis_q == defaults.tsallis_q, "bregman", "kl");
     c.old_policy_interval = 1;           // --sgd_steps=1: pi_k is re-copied after every step
     c.bregman_step = 0.4;                // --klcoeff=0.4
-    c.bregman = "kl";                    // log_type = "log": Shannon log-probabilities...
+    c.bregman = Bregman::kKl;            // log_type = "log": Shannon log-probabilities...
     c.old_term_scale = 2.0;              // ...with --tsallis_coeff=2.0 on the old-policy term only
     c.deterministic_exploration = true;  // policy_tf.step(obs, deterministic=True)
     c.timeout_terminal = true;           // plain SB2 buffer: done = terminal
@@ -172,29 +167,20 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   AgentConfig a;
   a.obs_dim = obs_dim;
   a.act_dim = act_dim;
-  a.hidden = parse_hidden(c.hidden);
-  a.log_std_bound = c.log_std_bound == "tanh" ? LogStdBound::kTanh : LogStdBound::kClamp;
+  a.hidden = c.hidden;
+  a.log_std_bound = c.log_std_bound;
   a.gamma = c.gamma;
   a.tau = c.tau;
   a.policy_lr = c.policy_lr;
   a.q_lr = c.q_lr;
   a.coef_lr = 3e-4;
-  const auto [learned, value] =
-      parse_coef(c.algo == "sac" ? "alpha" : "lambda", c.algo == "sac" ? c.alpha : c.lambda_);
-  a.auto_coef = learned;
-  a.coef_init = value;
-  if (c.algo == "mdpo-auto" && c.lambda_ == "auto" && c.preset == "none") {
-    // With a real trust region (m > 1), lambda above c = 1/t_k makes the mirror-descent step
-    // unbounded (pi ~ pi_k^(1 - lambda/c) exp(Q/c)); starting at 1.0 with c = 0.4 collapses the
-    // policy within 1000 updates. Start at MDPO's fixed value instead. The released preset keeps
-    // 1.0: there m = 1 and the old-policy term is the current policy.
-    a.coef_init = 0.2;
-  }
-  a.coef_loss_form = c.coef_loss == "direct" ? CoefLossForm::kDirect : CoefLossForm::kLog;
+  a.auto_coef = c.algo == Algo::kSac ? c.alpha.learned : c.algo == Algo::kMdpoAuto;
+  a.coef_init = initial_coef(c);
+  a.coef_loss_form = c.coef_loss;
   a.bregman_step = c.bregman_step;
   a.policy_reg = c.policy_reg;
-  a.tsallis_q = c.bregman == "tsallis" ? c.tsallis_q : 1.0;
-  a.old_term_scale = c.old_term_scale >= 0 ? c.old_term_scale : a.tsallis_q;
+  a.tsallis_q = q_log_q(c);
+  a.old_term_scale = old_term_scale(c);
   a.old_policy_interval = static_cast<int>(c.old_policy_interval);
   return a;
 }

@@ -31,8 +31,9 @@ std::int64_t to_int(const std::string& flag, const std::string& v);
 double to_double(const std::string& flag, const std::string& v);
 // The shortest decimal form that reads back as the same double.
 std::string fmt(double v);
-// "auto", "auto:0.25" or a number: {learned, value}.
-std::pair<bool, double> parse_coef(const std::string& flag, const std::string& v);
-std::vector<Index> parse_hidden(const std::string& v);
+// "auto", "auto:0.25" or a number.
+Coefficient parse_coef(const std::string& flag, const std::string& v);
+// --lambda when not given: fixed at 0.2 for mdpo, learned for mdpo-auto.
+Coefficient default_lambda(Algo a);
 
 }  // namespace mdpo::rl::detail

@@ -25,7 +25,7 @@ const char* kUsage =
     "                                        evaluate a saved policy deterministically\n";
 
 std::string default_run_dir(const mdpo::rl::TrainConfig& c) {
-  return "runs/" + c.env + "__" + c.algo + "__" + std::to_string(c.seed) + "__" +
+  return "runs/" + c.env + "__" + mdpo::rl::name_of(c.algo) + "__" + std::to_string(c.seed) + "__" +
          std::to_string(static_cast<long long>(std::time(nullptr)));
 }
 

@@ -33,6 +33,10 @@ class Mdpo final : public Agent {
         lambda_opt_({&log_lambda_}, {.lr = c.coef_lr}),
         target_entropy_(-static_cast<float>(c.act_dim)) {
     log_lambda_.value(0) = static_cast<float>(std::log(c.coef_init));
+    k_.bregman_step = static_cast<float>(c.bregman_step);
+    k_.tsallis_q = static_cast<float>(c.tsallis_q);
+    k_.old_term_scale = static_cast<float>(c.old_term_scale);
+    k_.policy_reg = static_cast<float>(c.policy_reg);
   }
 
   const char* coef_name() const override { return "lambda"; }
@@ -51,15 +55,10 @@ class Mdpo final : public Agent {
     Var<float> obs = t.input(b.obs);
     PolicyDist<float> old;  // pi_k at s, frozen, computed beside the sample (one pair graph)
     PolicySample<float> s = policy_.sample_beside(t, obs, t.input(eps), old_policy_, old);  // 1.
-    MdpoCoefficients<float> k;                                                              // 2.
-    k.bregman_step = static_cast<float>(c_.bregman_step);
-    k.lambda_ = lambda;
-    k.tsallis_q = static_cast<float>(c_.tsallis_q);
-    k.old_term_scale = static_cast<float>(c_.old_term_scale);
-    k.policy_reg = static_cast<float>(c_.policy_reg);
-    Var<float> policy_loss = mdpo_policy_loss(t, obs, s, old, q1_, k);
+    k_.lambda_ = lambda;                                                                    // 2.
+    Var<float> policy_loss = mdpo_policy_loss(t, obs, s, old, q1_, k_);
     Var<float> value_loss = mdpo_critic_loss(t, b, s, {q1_, q2_, v_, v_target_}, lambda,
-                                             k.tsallis_q, static_cast<float>(c_.gamma));
+                                             k_.tsallis_q, static_cast<float>(c_.gamma));
     actor_opt_.zero_grad();  // 3.
     t.backward(policy_loss);
     actor_opt_.step();
@@ -139,6 +138,8 @@ class Mdpo final : public Agent {
                           old_params_ = old_policy_.parameters();
   nn::ParameterSet<float> v_params_ = v_.parameters(), v_target_params_ = v_target_.parameters();
   float target_entropy_;
+  MdpoCoefficients<float>
+      k_;  // c, q, the old-term factor, the regularizer: set once; lambda per step
   std::int64_t grad_steps_ = 0;
   Tape<float> tape_, act_tape_;
 };

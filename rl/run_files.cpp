@@ -125,9 +125,9 @@ void RunFiles::save_policy(const nn::TensorArchive& a) { a.save(path("policy.bin
 
 void put_policy_meta(nn::TensorArchive& a, const TrainConfig& c, Index obs_dim, Index act_dim) {
   a.put_string("meta.env", c.env);
-  a.put_string("meta.algo", c.algo);
-  a.put_string("meta.hidden", c.hidden);
-  a.put_string("meta.log_std_bound", c.log_std_bound);
+  a.put_string("meta.algo", name_of(c.algo));
+  a.put_string("meta.hidden", hidden_text(c.hidden));
+  a.put_string("meta.log_std_bound", name_of(c.log_std_bound));
   a.put_int("meta.obs_dim", obs_dim);
   a.put_int("meta.act_dim", act_dim);
 }
@@ -135,7 +135,8 @@ void put_policy_meta(nn::TensorArchive& a, const TrainConfig& c, Index obs_dim, 
 void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string& env_id) {
   env_id = a.get_string("meta.env");
   const std::string algo = a.get_string("meta.algo");
-  if (algo != "sac" && algo != "mdpo" && algo != "mdpo-auto") {
+  Algo known;
+  if (!from_name(algo, known)) {
     throw nn::FormatError("policy: unknown algorithm '" + algo + "' in meta.algo");
   }
   const std::int64_t obs_dim = a.get_int("meta.obs_dim"), act_dim = a.get_int("meta.act_dim");
@@ -143,16 +144,13 @@ void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string&
     throw nn::FormatError("policy: impossible sizes in meta (obs_dim " + std::to_string(obs_dim) +
                           ", act_dim " + std::to_string(act_dim) + ")");
   }
-  TrainConfig c;
-  c.algo = "sac";  // only the network settings matter here
-  c.hidden = a.get_string("meta.hidden");
-  c.log_std_bound = a.get_string("meta.log_std_bound");
-  if (c.log_std_bound != "clamp" && c.log_std_bound != "tanh") {
-    throw nn::FormatError("policy: unknown log-std bound '" + c.log_std_bound + "' in meta");
+  const std::string bound = a.get_string("meta.log_std_bound");
+  LogStdBound log_std_bound;
+  if (!from_name(bound, log_std_bound)) {
+    throw nn::FormatError("policy: unknown log-std bound '" + bound + "' in meta");
   }
   try {
-    const AgentConfig ac = agent_config(c, obs_dim, act_dim);
-    pc = PolicyConfig{ac.obs_dim, ac.act_dim, ac.hidden, ac.log_std_bound};
+    pc = PolicyConfig{obs_dim, act_dim, parse_hidden(a.get_string("meta.hidden")), log_std_bound};
   } catch (const UsageError& e) {
     throw nn::FormatError(std::string("policy: bad network settings in meta: ") + e.what());
   }

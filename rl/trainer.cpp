@@ -13,6 +13,7 @@
 
 #include "autodiff/threads.hpp"
 #include "rl/algorithms.hpp"
+#include "rl/config_table.hpp"
 #include "rl/counters.hpp"
 #include "rl/replay_buffer.hpp"
 #include "rl/run_files.hpp"
@@ -28,7 +29,7 @@ void on_signal(int sig) { g_stop_signal = sig; }
 
 std::unique_ptr<Agent> make_agent(const TrainConfig& c, const env::Env& e) {
   const AgentConfig a = agent_config(c, e.obs_dim(), e.act_dim());
-  return c.algo == "sac" ? make_sac(a, c.seed) : make_mdpo(a, c.seed);
+  return c.algo == Algo::kSac ? make_sac(a, c.seed) : make_mdpo(a, c.seed);
 }
 
 // [-1, 1] -> the env's [low, high].
@@ -82,7 +83,7 @@ class Trainer {
 
   TrainResult run() {
     ad::set_threads(static_cast<int>(c_.threads));
-    ad::set_precision(c_.precision == "bf16" ? ad::Precision::bf16 : ad::Precision::fp32);
+    ad::set_precision(c_.precision);
     remove_stale_temporaries();
     if (c_.resume && !files_.has_checkpoint() && fs::exists(files_.path("config.json")) &&
         !fs::exists(files_.path("policy.bin"))) {
@@ -113,7 +114,7 @@ class Trainer {
       if (reached_return()) {
         reached = true;
         log_ << "\nthe evaluation at step " << k_.step << " reached --stop-at-return "
-             << c_.stop_at_return << "; the run ends here\n";
+             << detail::fmt(*c_.stop_at_return) << "; the run ends here\n";
         break;
       }
       if (k_.step % c_.checkpoint_freq == 0) checkpoint();
@@ -287,10 +288,10 @@ class Trainer {
 
   // Whether the latest evaluation, just made, reached --stop-at-return.
   bool reached_return() const {
-    if (c_.stop_at_return == "none" || k_.step % c_.eval_freq != 0 || last_eval_.empty()) {
+    if (!c_.stop_at_return || k_.step % c_.eval_freq != 0 || last_eval_.empty()) {
       return false;
     }
-    return mean(last_eval_) >= std::stod(c_.stop_at_return);
+    return mean(last_eval_) >= *c_.stop_at_return;
   }
 
   // The loop's random streams, by their names in the checkpoint.

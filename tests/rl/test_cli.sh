@@ -32,7 +32,8 @@ expect 2 "mdpo: --batch-size: must not exceed --buffer-size" train --buffer-size
 
 expect 2 "mdpo: --buffer-size 10000000000: the replay buffer needs 1043.1 GiB, this machine has $(awk '/MemTotal/{printf "%.1f", $2 / 1048576}' /proc/meminfo)" \
   train --env Hopper-v4 --buffer-size 10000000000 --run-dir /tmp/mdpo_cli_unused
-expect 2 "mdpo: --lambda: is MDPO's coefficient; SAC's is --alpha" train --algo sac --lambda garbage --run-dir /tmp/mdpo_cli_unused
+expect 2 "mdpo: --lambda: is MDPO's coefficient; SAC's is --alpha" train --algo sac --lambda 0.3 --run-dir /tmp/mdpo_cli_unused
+expect 2 "mdpo: --lambda: expected a finite number, got 'garbage'" train --algo sac --lambda garbage --run-dir /tmp/mdpo_cli_unused
 expect 2 "mdpo: --alpha: is SAC's coefficient; MDPO's is --lambda" train --algo mdpo --alpha 0.1 --run-dir /tmp/mdpo_cli_unused
 expect 2 "mdpo: --tsallis-q: needs --bregman tsallis (kl is q = 1)" train --algo mdpo --tsallis-q 1.5 --run-dir /tmp/mdpo_cli_unused
 expect 2 "mdpo: --preset mdpo-auto-released sets --bregman kl; drop the other value given" train --preset mdpo-auto-released --bregman tsallis --run-dir /tmp/mdpo_cli_unused

@@ -33,7 +33,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 
 TEST_CASE("config: no flags train MDPO-Auto on Walker2d-v4 with seed 0 and the paper's settings") {
   TrainConfig c = parse({});
-  CHECK(c.algo == "mdpo-auto");
+  CHECK(c.algo == Algo::kMdpoAuto);
   CHECK(c.env == "Walker2d-v4");
   CHECK(c.seed == 0);
   CHECK(c.learning_starts == 10000);
@@ -116,7 +116,7 @@ TEST_CASE("config: a JSON file of the same keys, flags override it, bad files ar
   const std::string good =
       write_temp("good.json", R"({"algo": "sac", "gamma": 0.95, "seed": 7, "resume": false})");
   TrainConfig c = parse({"--config", good, "--seed", "8"});
-  CHECK(c.algo == "sac");
+  CHECK(c.algo == Algo::kSac);
   CHECK(c.gamma == 0.95);
   CHECK(c.seed == 8);
   const std::string unknown = write_temp("unknown.json", R"({"gamma": 0.9, "learning_rate": 1})");

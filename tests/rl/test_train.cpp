@@ -112,7 +112,7 @@ TEST_CASE("train: on 2 threads too, two runs with the same seed write identical 
   const std::string a = temp_dir("threads_a"), b = temp_dir("threads_b");
   for (const std::string& dir : {a, b}) {
     TrainConfig c = small("sac", dir, 800);
-    c.hidden = "128,128";  // large enough products for Eigen to split them
+    c.hidden = {128, 128};  // large enough products for Eigen to split them
     c.threads = 2;
     train(c, quiet);
   }
@@ -126,7 +126,7 @@ TEST_CASE("train: --precision bf16 runs are deterministic and differ from fp32 o
   std::string why;
   if (!ad::bf16_supported(&why)) {
     TrainConfig c = small("sac", temp_dir("bf16_refused"), 800);
-    c.precision = "bf16";
+    c.precision = ad::Precision::bf16;
     CHECK_THROWS_WITH_AS(finalize(c), why.c_str(), UsageError);
     MESSAGE("bf16 runs not checked here: " << why);
     return;
@@ -137,7 +137,7 @@ TEST_CASE("train: --precision bf16 runs are deterministic and differ from fp32 o
     for (const std::string& dir : {a, b, f}) {
       TrainConfig c = small("mdpo-auto", dir, 800);
       c.threads = threads;
-      if (dir != f) c.precision = "bf16";
+      if (dir != f) c.precision = ad::Precision::bf16;
       train(c, quiet);
     }
     const std::string pa = csv_without(a + "/progress.csv", 2);
@@ -149,13 +149,13 @@ TEST_CASE("train: --precision bf16 runs are deterministic and differ from fp32 o
 }
 
 TEST_CASE("train: --stop-at-return ends the run, finished, at the first evaluation reaching it") {
-  for (const char* threshold : {"-1e9", "1e9"}) {  // reached at once; never reached
+  for (const double threshold : {-1e9, 1e9}) {  // reached at once; never reached
     INFO(threshold);
     const std::string d = temp_dir("stop_at_return");
     TrainConfig c = small("sac", d, 1200);
     c.stop_at_return = threshold;
     const TrainResult r = train(c, quiet);
-    const bool reached = std::string(threshold) == "-1e9";
+    const bool reached = threshold < 0;
     CHECK(r.step == (reached ? 400 : 1200));  // evaluations every 400 steps
     std::ifstream eval(d + "/eval.csv");
     const std::string csv((std::istreambuf_iterator<char>(eval)), {});
@@ -240,7 +240,7 @@ TEST_CASE("train: a resume that fails to load leaves the run's files as they wer
   std::ofstream(dir + "/progress.csv", std::ios::app) << "a row after the checkpoint\n";
   const auto progress = fs::file_size(dir + "/progress.csv");
   const auto eval = fs::file_size(dir + "/eval.csv");
-  for (const char* hidden : {"16,16", "32,32,32"}) {
+  for (const std::vector<Index>& hidden : {std::vector<Index>{16, 16}, {32, 32, 32}}) {
     TrainConfig c = small("sac", dir, 1500);
     c.hidden = hidden;  // networks of other shapes than the checkpoint's
     c.resume = true;
