@@ -9,6 +9,8 @@ mdpo_add_library(rl rl
   config_json.cpp
   run_files.cpp
   trainer.cpp
+  trainer_checkpoint.cpp
+  evaluate.cpp
   counters.cpp
   env_state.cpp
 )

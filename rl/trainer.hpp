@@ -9,6 +9,7 @@
 #include "mujoco_env/env.hpp"
 #include "rl/agent.hpp"
 #include "rl/config.hpp"
+#include "rl/evaluate.hpp"
 
 namespace mdpo::rl {
 
@@ -23,15 +24,5 @@ struct TrainResult {
 
 // c must have been through finalize(). Progress goes to `log`.
 TrainResult train(const TrainConfig& c, std::ostream& log);
-
-// Runs `episodes` deterministic episodes; the first reset uses `seed`.
-std::vector<double> evaluate(Agent& agent, env::Env& env, int episodes, std::uint64_t seed);
-std::vector<double> evaluate_policy(TanhGaussianPolicy<float>& policy, env::Env& env, int episodes,
-                                    std::uint64_t seed);
-
-// `mdpo eval`: the policy of a run folder (policy.bin, else its checkpoint) or of a file, on
-// `episodes` deterministic episodes. Returns each episode's return.
-std::vector<double> evaluate_saved_policy(const std::string& path, int episodes,
-                                          std::uint64_t seed);
 
 }  // namespace mdpo::rl

@@ -1,0 +1,71 @@
+#include "rl/evaluate.hpp"
+
+#include <filesystem>
+
+#include "rl/run_files.hpp"
+
+namespace mdpo::rl {
+
+namespace fs = std::filesystem;
+
+// [-1, 1] -> the env's [low, high].
+void to_env_action(const env::Env& e, const Matrix<float>& a, std::vector<double>& out) {
+  for (int i = 0; i < e.act_dim(); ++i) {
+    out[i] = to_bounds(a(0, i), e.action_low()[i], e.action_high()[i]);
+  }
+}
+
+void to_row(const std::vector<double>& v, Matrix<float>& row) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    row(0, static_cast<Index>(i)) = static_cast<float>(v[i]);
+}
+
+std::vector<double> evaluate(Agent& agent, env::Env& e, int episodes, std::uint64_t seed) {
+  return evaluate_policy(agent.policy(), e, episodes, seed);
+}
+
+std::vector<double> evaluate_policy(TanhGaussianPolicy<float>& policy, env::Env& e, int episodes,
+                                    std::uint64_t seed) {
+  Tape<float> tape;
+  std::vector<double> returns;
+  Matrix<float> obs(1, e.obs_dim()), action(1, e.act_dim()),
+      eps = Matrix<float>::Zero(1, e.act_dim());
+  std::vector<double> env_action(static_cast<std::size_t>(e.act_dim()));
+  for (int k = 0; k < episodes; ++k) {
+    to_row(k == 0 ? e.reset(seed) : e.reset(), obs);
+    double ret = 0;
+    while (true) {
+      policy_action(policy, tape, obs, eps, /*deterministic=*/true, action);
+      to_env_action(e, action, env_action);
+      const env::StepResult r = e.step(env_action.data());
+      ret += r.reward;
+      if (r.terminated || r.truncated) break;
+      to_row(e.obs(), obs);
+    }
+    returns.push_back(ret);
+  }
+  return returns;
+}
+
+std::vector<double> evaluate_saved_policy(const std::string& path, int episodes,
+                                          std::uint64_t seed) {
+  std::string file = path;
+  if (fs::is_directory(path)) {
+    file = fs::exists(fs::path(path) / "policy.bin") ? (fs::path(path) / "policy.bin").string()
+                                                     : (fs::path(path) / "checkpoint.bin").string();
+  }
+  const nn::TensorArchive a = nn::TensorArchive::load(file);
+  PolicyConfig pc;
+  std::string env_id;
+  read_policy_meta(a, pc, env_id);
+  nn::Rng unused(0);
+  TanhGaussianPolicy<float> policy(pc, unused);
+  nn::load_parameters(a, "", policy.parameters());
+  auto e = env::make_env(env_id);
+  if (e->obs_dim() != pc.obs_dim || e->act_dim() != pc.act_dim) {
+    throw nn::FormatError(file + ": the policy's sizes do not fit " + env_id);
+  }
+  return evaluate_policy(policy, *e, episodes, seed);
+}
+
+}  // namespace mdpo::rl

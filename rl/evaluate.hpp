@@ -1,0 +1,29 @@
+// Deterministic evaluation: a policy's episodes on an env, and `mdpo eval` of a saved policy;
+// the env side of a policy's action.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mujoco_env/env.hpp"
+#include "rl/agent.hpp"
+
+namespace mdpo::rl {
+
+// Runs `episodes` deterministic episodes; the first reset uses `seed`.
+std::vector<double> evaluate(Agent& agent, env::Env& env, int episodes, std::uint64_t seed);
+std::vector<double> evaluate_policy(TanhGaussianPolicy<float>& policy, env::Env& env, int episodes,
+                                    std::uint64_t seed);
+
+// `mdpo eval`: the policy of a run folder (policy.bin, else its checkpoint) or of a file, on
+// `episodes` deterministic episodes. Returns each episode's return.
+std::vector<double> evaluate_saved_policy(const std::string& path, int episodes,
+                                          std::uint64_t seed);
+
+// A policy's action in [-1, 1] as the env's action in [low, high].
+void to_env_action(const env::Env& e, const Matrix<float>& a, std::vector<double>& out);
+// An observation as a 1-row float matrix (sized already).
+void to_row(const std::vector<double>& v, Matrix<float>& row);
+
+}  // namespace mdpo::rl
