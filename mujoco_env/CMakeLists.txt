@@ -26,6 +26,13 @@ mdpo_add_library(env env
   swimmer.cpp
   inverted_double_pendulum.cpp
   reacher.cpp
+  render.cpp
+  video.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_models.cpp
 )
 target_link_libraries(mdpo_env PUBLIC mujoco::mujoco)
+if(MDPO_HAVE_EGL)
+  # By path, as libxsmm: an installed mdpo then needs no find_dependency for it.
+  target_link_libraries(mdpo_env PRIVATE ${OPENGL_egl_LIBRARY})
+  target_compile_definitions(mdpo_env PRIVATE MDPO_HAVE_EGL)
+endif()

@@ -23,7 +23,7 @@ constexpr int kObsWithoutContacts = 27, kObsWithContacts = 111;
 class Ant final : public MujocoEnv {
  public:
   explicit Ant(bool contact_forces)
-      : MujocoEnv({"Ant-v4", "ant.xml", 5, 1000}, embedded_model("ant.xml"),
+      : MujocoEnv({"Ant-v4", "ant.xml", 5, 1000, "track"}, embedded_model("ant.xml"),
                   contact_forces ? kObsWithContacts : kObsWithoutContacts),
         contact_forces_(contact_forces),
         torso_(mj_name2id(model(), mjOBJ_BODY, "torso")) {}

@@ -16,7 +16,7 @@ constexpr double kForwardWeight = 1.0, kCtrlCostWeight = 0.1, kNoise = 0.1;
 class HalfCheetah final : public MujocoEnv {
  public:
   HalfCheetah()
-      : MujocoEnv({"HalfCheetah-v4", "half_cheetah.xml", 5, 1000},
+      : MujocoEnv({"HalfCheetah-v4", "half_cheetah.xml", 5, 1000, "track"},
                   embedded_model("half_cheetah.xml"), 17) {}
 
   StepResult evaluate(const double* action, double x_before) override {

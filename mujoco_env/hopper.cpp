@@ -20,7 +20,9 @@ constexpr double kStateBound = 100.0, kZMin = 0.7, kAngleBound = 0.2;
 
 class Hopper final : public MujocoEnv {
  public:
-  Hopper() : MujocoEnv({"Hopper-v4", "hopper.xml", 4, 1000}, embedded_model("hopper.xml"), 11) {}
+  Hopper()
+      : MujocoEnv({"Hopper-v4", "hopper.xml", 4, 1000, "track"}, embedded_model("hopper.xml"), 11) {
+  }
 
   StepResult evaluate(const double* action, double x_before) override {
     StepResult r;

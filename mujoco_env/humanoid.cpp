@@ -23,7 +23,8 @@ constexpr double kZMin = 1.0, kZMax = 2.0, kNoise = 0.01;
 class Humanoid final : public MujocoEnv {
  public:
   Humanoid()
-      : MujocoEnv({"Humanoid-v4", "humanoid.xml", 5, 1000}, embedded_model("humanoid.xml"), 376) {}
+      : MujocoEnv({"Humanoid-v4", "humanoid.xml", 5, 1000, "track"}, embedded_model("humanoid.xml"),
+                  376) {}
 
   double pre_step() const override { return mass_centre_x(model(), data()); }
 

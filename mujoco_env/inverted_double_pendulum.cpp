@@ -22,7 +22,7 @@ constexpr double kAliveBonus = 10.0, kNoise = 0.1, kTipMinY = 1.0;
 class InvertedDoublePendulum final : public MujocoEnv {
  public:
   InvertedDoublePendulum()
-      : MujocoEnv({"InvertedDoublePendulum-v4", "inverted_double_pendulum.xml", 5, 1000},
+      : MujocoEnv({"InvertedDoublePendulum-v4", "inverted_double_pendulum.xml", 5, 1000, "fixed"},
                   embedded_model("inverted_double_pendulum.xml"), 11),
         tip_(mj_name2id(model(), mjOBJ_SITE, "tip")) {}
 

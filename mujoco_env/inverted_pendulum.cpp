@@ -18,7 +18,7 @@ constexpr double kNoise = 0.01, kAngleBound = 0.2;
 class InvertedPendulum final : public MujocoEnv {
  public:
   InvertedPendulum()
-      : MujocoEnv({"InvertedPendulum-v4", "inverted_pendulum.xml", 2, 1000},
+      : MujocoEnv({"InvertedPendulum-v4", "inverted_pendulum.xml", 2, 1000, "fixed"},
                   embedded_model("inverted_pendulum.xml"), 4) {}
 
   StepResult evaluate(const double*, double) override {

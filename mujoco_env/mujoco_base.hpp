@@ -29,6 +29,9 @@ struct TaskConfig {
   std::string model_file;  // embedded model
   int frame_skip = 1;
   int time_limit = 1000;
+  // The model's camera videos use unless told otherwise: "track" (follows the body, as Gym v4
+  // renders the locomotion tasks) or "fixed" (a still view of the whole task).
+  std::string camera = "track";
 };
 
 class MujocoEnv : public Env {
@@ -45,6 +48,7 @@ class MujocoEnv : public Env {
   const std::vector<double>& action_high() const override { return high_; }
   double dt() const override { return model_->opt.timestep * config_.frame_skip; }
   int time_limit() const override { return config_.time_limit; }
+  const std::string& default_camera() const { return config_.camera; }
 
   const std::vector<double>& reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   StepResult step(const double* action) override;

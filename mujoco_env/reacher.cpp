@@ -21,7 +21,7 @@ constexpr double kNoise = 0.1, kGoalBound = 0.2, kVelNoise = 0.005, kCtrlCostWei
 class Reacher final : public MujocoEnv {
  public:
   Reacher()
-      : MujocoEnv({"Reacher-v4", "reacher.xml", 2, 50}, embedded_model("reacher.xml"), 11),
+      : MujocoEnv({"Reacher-v4", "reacher.xml", 2, 50, "fixed"}, embedded_model("reacher.xml"), 11),
         fingertip_(mj_name2id(model(), mjOBJ_BODY, "fingertip")),
         target_(mj_name2id(model(), mjOBJ_BODY, "target")) {}
 

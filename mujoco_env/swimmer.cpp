@@ -15,7 +15,9 @@ constexpr double kForwardWeight = 1.0, kCtrlCostWeight = 1e-4, kNoise = 0.1;
 
 class Swimmer final : public MujocoEnv {
  public:
-  Swimmer() : MujocoEnv({"Swimmer-v4", "swimmer.xml", 4, 1000}, embedded_model("swimmer.xml"), 8) {}
+  Swimmer()
+      : MujocoEnv({"Swimmer-v4", "swimmer.xml", 4, 1000, "fixed"}, embedded_model("swimmer.xml"),
+                  8) {}
 
   StepResult evaluate(const double* action, double x_before) override {
     StepResult r;

@@ -18,7 +18,8 @@ constexpr double kZMin = 0.8, kZMax = 2.0, kAngleMin = -1.0, kAngleMax = 1.0;
 class Walker2d final : public MujocoEnv {
  public:
   Walker2d()
-      : MujocoEnv({"Walker2d-v4", "walker2d.xml", 4, 1000}, embedded_model("walker2d.xml"), 17) {}
+      : MujocoEnv({"Walker2d-v4", "walker2d.xml", 4, 1000, "track"}, embedded_model("walker2d.xml"),
+                  17) {}
 
   StepResult evaluate(const double* action, double x_before) override {
     const double* qpos = data()->qpos;

@@ -11,6 +11,7 @@ mdpo_add_library(rl rl
   trainer.cpp
   trainer_checkpoint.cpp
   evaluate.cpp
+  video.cpp
   counters.cpp
   env_state.cpp
 )

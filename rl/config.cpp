@@ -50,6 +50,7 @@ constexpr Named<ad::Precision> kPrecisions[] = {{ad::Precision::fp32, "fp32"},
                                                 {ad::Precision::bf16, "bf16"}};
 constexpr Named<LogStdBound> kLogStdBounds[] = {{LogStdBound::kClamp, "clamp"},
                                                 {LogStdBound::kTanh, "tanh"}};
+constexpr Named<bool> kBools[] = {{true, "true"}, {false, "false"}};
 constexpr Named<CoefLossForm> kCoefLosses[] = {{CoefLossForm::kLog, "log"},
                                                {CoefLossForm::kDirect, "direct"}};
 
@@ -182,11 +183,15 @@ const std::vector<Flag>& flags() {
       MDPO_INT(checkpoint_freq, "checkpoint-freq", "env steps between checkpoints"),
       MDPO_INT(log_freq, "log-freq", "env steps between rows of progress.csv"),
       {"resume", "continue the run in --run-dir from its latest checkpoint",
+       [](TrainConfig& c, const std::string& v) { c.resume = one_of("resume", v, kBools); },
+       [](const TrainConfig& c) { return std::string(name_in(kBools, c.resume)); }, true, false},
+      {"capture-video",
+       "at each evaluation, also write its first episode to RUN/videos/step_<N>.mp4 (returns "
+       "unchanged)",
        [](TrainConfig& c, const std::string& v) {
-         constexpr Named<bool> kBools[] = {{true, "true"}, {false, "false"}};
-         c.resume = one_of("resume", v, kBools);
+         c.capture_video = one_of("capture-video", v, kBools);
        },
-       [](const TrainConfig& c) { return std::string(c.resume ? "true" : "false"); }, true, false},
+       [](const TrainConfig& c) { return std::string(name_in(kBools, c.capture_video)); }, true},
       {"pause-at",
        "stop at this env step with a checkpoint and exit 0 as paused; --resume continues (0: "
        "never; not saved in config.json)",

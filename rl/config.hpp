@@ -63,6 +63,7 @@ struct TrainConfig {
   std::int64_t checkpoint_freq = 50'000;
   std::int64_t log_freq = 1000;
   bool resume = false;
+  bool capture_video = false;  // videos of the evaluations' first episodes (RUN/videos/)
   // Not a setting (never saved, so a resumed run goes on to total_timesteps): stop at this
   // step with a checkpoint and exit 0 as paused; 0 = never. Staged sweeps use it.
   std::int64_t pause_at = 0;
@@ -91,9 +92,9 @@ void apply_config_json(const std::string& text, const std::string& origin, Train
 std::string config_json(const TrainConfig& c);
 
 // For --resume: the settings of the run (saved) against those with the flags given now. Only
-// total-timesteps, threads and checkpoint-freq may change (they change neither the run's
-// training nor its CSVs); any other difference is a UsageError naming each key with both values.
-// Records the allowed changes in now.resume_changes.
+// total-timesteps, threads, checkpoint-freq and capture-video may change (they change neither
+// the run's training nor its CSVs); any other difference is a UsageError naming each key with both
+// values. Records the allowed changes in now.resume_changes.
 void check_resume_changes(const TrainConfig& saved, TrainConfig& now);
 
 // Settings that are legal but probably not meant (a run that learns nothing): one line each.

@@ -70,7 +70,8 @@ std::vector<std::string> warnings(const TrainConfig& c) {
 }
 
 void check_resume_changes(const TrainConfig& saved, TrainConfig& now) {
-  static const std::vector<std::string> allowed = {"total-timesteps", "threads", "checkpoint-freq"};
+  static const std::vector<std::string> allowed = {"total-timesteps", "threads", "checkpoint-freq",
+                                                   "capture-video"};
   std::string refused;
   for (const Flag& f : flags()) {
     const std::string name = f.name, was = f.get(saved), is = f.get(now);
@@ -85,8 +86,10 @@ void check_resume_changes(const TrainConfig& saved, TrainConfig& now) {
     }
   }
   if (!refused.empty()) {
-    throw UsageError("--resume: these flags differ from the run's config.json: " + refused +
-                     "; only total-timesteps, threads and checkpoint-freq may change on resume");
+    throw UsageError(
+        "--resume: these flags differ from the run's config.json: " + refused +
+        "; only total-timesteps, threads, checkpoint-freq and capture-video may change on "
+        "resume");
   }
 }
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "rl/run_files.hpp"
+#include "rl/video.hpp"
 
 namespace mdpo::rl {
 
@@ -20,12 +21,13 @@ void to_row(const std::vector<double>& v, Matrix<float>& row) {
     row(0, static_cast<Index>(i)) = static_cast<float>(v[i]);
 }
 
-std::vector<double> evaluate(Agent& agent, env::Env& e, int episodes, std::uint64_t seed) {
-  return evaluate_policy(agent.policy(), e, episodes, seed);
+std::vector<double> evaluate(Agent& agent, env::Env& e, int episodes, std::uint64_t seed,
+                             const StepObserver& observe) {
+  return evaluate_policy(agent.policy(), e, episodes, seed, observe);
 }
 
 std::vector<double> evaluate_policy(TanhGaussianPolicy<float>& policy, env::Env& e, int episodes,
-                                    std::uint64_t seed) {
+                                    std::uint64_t seed, const StepObserver& observe) {
   Tape<float> tape;
   std::vector<double> returns;
   Matrix<float> obs(1, e.obs_dim()), action(1, e.act_dim()),
@@ -34,11 +36,13 @@ std::vector<double> evaluate_policy(TanhGaussianPolicy<float>& policy, env::Env&
   for (int k = 0; k < episodes; ++k) {
     to_row(k == 0 ? e.reset(seed) : e.reset(), obs);
     double ret = 0;
-    while (true) {
+    if (observe) observe(k, 0, ret);
+    for (int step = 1;; ++step) {
       policy_action(policy, tape, obs, eps, /*deterministic=*/true, action);
       to_env_action(e, action, env_action);
       const env::StepResult r = e.step(env_action.data());
       ret += r.reward;
+      if (observe) observe(k, step, ret);
       if (r.terminated || r.truncated) break;
       to_row(e.obs(), obs);
     }
@@ -47,8 +51,8 @@ std::vector<double> evaluate_policy(TanhGaussianPolicy<float>& policy, env::Env&
   return returns;
 }
 
-std::vector<double> evaluate_saved_policy(const std::string& path, int episodes,
-                                          std::uint64_t seed) {
+std::vector<double> evaluate_saved_policy(const std::string& path, int episodes, std::uint64_t seed,
+                                          const VideoOptions* video) {
   std::string file = path;
   if (fs::is_directory(path)) {
     file = fs::exists(fs::path(path) / "policy.bin") ? (fs::path(path) / "policy.bin").string()
@@ -65,6 +69,8 @@ std::vector<double> evaluate_saved_policy(const std::string& path, int episodes,
   if (e->obs_dim() != pc.obs_dim || e->act_dim() != pc.act_dim) {
     throw nn::FormatError(file + ": the policy's sizes do not fit " + env_id);
   }
+  if (video && !video->files.empty())
+    return evaluate_with_video(policy, *e, episodes, seed, *video);
   return evaluate_policy(policy, *e, episodes, seed);
 }
 

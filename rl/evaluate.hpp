@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -11,15 +12,22 @@
 
 namespace mdpo::rl {
 
+// Called after each reset (step 0) and each step of an evaluation, with the episode, its step
+// and its return so far; it may look at the env (render it), not change it.
+using StepObserver = std::function<void(int episode, int step, double ret)>;
+
 // Runs `episodes` deterministic episodes; the first reset uses `seed`.
-std::vector<double> evaluate(Agent& agent, env::Env& env, int episodes, std::uint64_t seed);
+std::vector<double> evaluate(Agent& agent, env::Env& env, int episodes, std::uint64_t seed,
+                             const StepObserver& observe = {});
 std::vector<double> evaluate_policy(TanhGaussianPolicy<float>& policy, env::Env& env, int episodes,
-                                    std::uint64_t seed);
+                                    std::uint64_t seed, const StepObserver& observe = {});
 
 // `mdpo eval`: the policy of a run folder (policy.bin, else its checkpoint) or of a file, on
-// `episodes` deterministic episodes. Returns each episode's return.
-std::vector<double> evaluate_saved_policy(const std::string& path, int episodes,
-                                          std::uint64_t seed);
+// `episodes` deterministic episodes, recorded into `video`'s files if it names any. Returns each
+// episode's return.
+struct VideoOptions;
+std::vector<double> evaluate_saved_policy(const std::string& path, int episodes, std::uint64_t seed,
+                                          const VideoOptions* video = nullptr);
 
 // A policy's action in [-1, 1] as the env's action in [low, high].
 void to_env_action(const env::Env& e, const Matrix<float>& a, std::vector<double>& out);

@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "mujoco_env/video.hpp"
 #include "rl/trainer.hpp"
+#include "rl/video.hpp"
 
 namespace {
 
@@ -22,7 +24,11 @@ using mdpo::rl::UsageError;
 const char* kUsage =
     "usage: mdpo train [--flag value ...]   train an agent (mdpo train --help lists the flags)\n"
     "       mdpo eval RUN_DIR|FILE [--episodes K] [--seed S]\n"
-    "                                        evaluate a saved policy deterministically\n";
+    "                 [--video FILE.mp4] [--gif FILE.gif] [--frame FILE.png] [--width W]\n"
+    "                 [--height H] [--camera NAME] [--video-length FRAMES]\n"
+    "                                        evaluate a saved policy deterministically; the\n"
+    "                                        episodes as a video (480x480, the task's camera),\n"
+    "                                        --frame: the last frame as a still\n";
 
 std::string default_run_dir(const mdpo::rl::TrainConfig& c) {
   return "runs/" + c.env + "__" + mdpo::rl::name_of(c.algo) + "__" + std::to_string(c.seed) + "__" +
@@ -79,30 +85,64 @@ int train(const std::vector<std::string>& args) {
   return r.interrupted ? 128 + r.signal : 0;  // 130 after SIGINT, 143 after SIGTERM
 }
 
+// A non-negative integer flag value within [lo, hi].
+unsigned long long eval_int(const std::string& flag, const std::string& s, unsigned long long lo,
+                            unsigned long long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+  if (*end || s.empty() || s[0] == '-' || errno)
+    throw UsageError(flag + ": expected a non-negative integer, got '" + s + "'");
+  if (v < lo || v > hi) {
+    throw UsageError(flag + ": must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                     "]");
+  }
+  return v;
+}
+
 int eval(const std::vector<std::string>& args) {
   if (args.empty() || args[0].rfind("--", 0) == 0)
     throw UsageError("mdpo eval: needs RUN_DIR or a policy file");
   unsigned long long episodes = 10, seed = 12345;
+  mdpo::rl::VideoOptions video;
+  bool video_flags = false;  // --width and the like, which need --video or --gif
   for (std::size_t i = 1; i < args.size(); ++i) {
-    if (i + 1 >= args.size()) throw UsageError(args[i] + ": missing value");
-    const std::string& s = args[i + 1];
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
-    if (*end || s.empty() || s[0] == '-' || errno)
-      throw UsageError(args[i] + ": expected a non-negative integer, got '" + s + "'");
-    if (args[i] == "--episodes") {
-      if (v < 1 || v > 1'000'000) throw UsageError("--episodes: must be in [1, 1000000]");
-      episodes = v;
-    } else if (args[i] == "--seed") {
-      seed = v;  // any 64-bit value
+    const std::string& flag = args[i];
+    if (i + 1 >= args.size()) throw UsageError(flag + ": missing value");
+    const std::string& s = args[++i];
+    if (flag == "--episodes") {
+      episodes = eval_int(flag, s, 1, 1'000'000);
+    } else if (flag == "--seed") {
+      seed = eval_int(flag, s, 0, ~0ull);  // any 64-bit value
+    } else if (flag == "--video" || flag == "--gif" || flag == "--frame") {
+      using mdpo::env::VideoFormat;
+      const auto [format, ext] = flag == "--video" ? std::pair{VideoFormat::kMp4, ".mp4"}
+                                 : flag == "--gif" ? std::pair{VideoFormat::kGif, ".gif"}
+                                                   : std::pair{VideoFormat::kPng, ".png"};
+      const bool named = s.size() > 4 && s.compare(s.size() - 4, 4, ext) == 0;
+      if (!named || mdpo::env::video_format(s) != format) {
+        throw UsageError(flag + " " + s + ": expected a " + ext + " file");
+      }
+      video.files.push_back(s);
+    } else if (flag == "--width" || flag == "--height") {
+      (flag == "--width" ? video.width : video.height) =
+          static_cast<int>(eval_int(flag, s, 16, 4096));
+      video_flags = true;
+    } else if (flag == "--camera") {
+      video.camera = s;
+      video_flags = true;
+    } else if (flag == "--video-length") {
+      video.max_frames = static_cast<std::int64_t>(eval_int(flag, s, 1, 100'000'000));
+      video_flags = true;
     } else {
-      throw UsageError("mdpo eval: unknown flag " + args[i]);
+      throw UsageError("mdpo eval: unknown flag " + flag);
     }
-    ++i;
   }
+  if (video_flags && video.files.empty())
+    throw UsageError("--width, --height, --camera, --video-length: need --video, --gif or --frame");
   print_returns(mdpo::rl::evaluate_saved_policy(args[0], static_cast<int>(episodes),
-                                                static_cast<std::uint64_t>(seed)));
+                                                static_cast<std::uint64_t>(seed), &video));
+  for (const std::string& f : video.files) std::printf("video: %s\n", f.c_str());
   return 0;
 }
 

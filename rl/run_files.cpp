@@ -92,6 +92,11 @@ void RunFiles::save_checkpoint(nn::TensorArchive& a) {
   a.save(path("checkpoint.bin"));
 }
 
+std::string RunFiles::video_path(const std::string& file) const {
+  fs::create_directories(path("videos"));
+  return path("videos/" + file);
+}
+
 bool RunFiles::has_checkpoint() const { return fs::exists(path("checkpoint.bin")); }
 
 namespace {

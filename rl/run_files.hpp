@@ -42,6 +42,8 @@ class RunFiles {
   void save_policy(const nn::TensorArchive& archive);
 
   std::string path(const std::string& file) const { return dir_ + "/" + file; }
+  // RUN/videos/<file>, the folder made if needed (--capture-video).
+  std::string video_path(const std::string& file) const;
 
  private:
   void append(const std::string& file, const std::string& line);

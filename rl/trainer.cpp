@@ -18,6 +18,7 @@
 #include "rl/replay_buffer.hpp"
 #include "rl/run_files.hpp"
 #include "rl/trainer_run.hpp"
+#include "rl/video.hpp"
 
 namespace mdpo::rl {
 
@@ -243,7 +244,15 @@ void Trainer::evaluation() {
   // Each evaluation has its own seed, so its episodes do not depend on when it ran.
   const std::uint64_t seed =
       nn::Rng::stream(c_.seed, "eval").next_u64() + static_cast<std::uint64_t>(k_.evals);
-  last_eval_ = evaluate(*agent_, *eval_env_, static_cast<int>(c_.eval_episodes), seed);
+  const int episodes = static_cast<int>(c_.eval_episodes);
+  if (c_.capture_video) {  // the same episodes, the first one also drawn (CleanRL's capture)
+    VideoOptions video;
+    video.files = {files_.video_path("step_" + std::to_string(k_.step) + ".mp4")};
+    video.episodes = 1;
+    last_eval_ = evaluate_with_video(agent_->policy(), *eval_env_, episodes, seed, video);
+  } else {
+    last_eval_ = evaluate(*agent_, *eval_env_, episodes, seed);
+  }
   ++k_.evals;
   files_.append_eval(k_.step, last_eval_);
 }

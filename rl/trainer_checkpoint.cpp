@@ -35,12 +35,15 @@ void Trainer::save_final() {
   files_.save_policy(p);
 }
 
-// A kill inside an atomic write leaves its temporary file (name.tmp.<pid>) behind.
+// A kill inside an atomic write leaves its temporary file (name.tmp.<pid>) behind, in the run
+// folder or in its videos.
 void Trainer::remove_stale_temporaries() {
-  std::error_code ec;
-  if (!fs::is_directory(c_.run_dir, ec)) return;
-  for (const auto& e : fs::directory_iterator(c_.run_dir, ec)) {
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
+  for (const std::string& dir : {c_.run_dir, files_.path("videos")}) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
+    }
   }
 }
 

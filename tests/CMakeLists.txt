@@ -50,6 +50,9 @@ add_test(NAME "robustness: kills, signals, damaged and crafted files, bad input 
   COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/robustness --quick --mdpo $<TARGET_FILE:mdpo>)
 add_test(NAME "mdpo: starts the best variant for this CPU found beside it (x86-64-v4, v3)"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_dispatch.sh $<TARGET_FILE:mdpo>)
+add_test(NAME "video: mdpo eval --video of every task, --gif, --frame; --capture-video changes no number"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_video.sh $<TARGET_FILE:mdpo>
+          ${CMAKE_CURRENT_BINARY_DIR}/video_test)
 add_test(NAME "train: resumed after SIGKILL or SIGINT, a run writes the same CSVs"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_resume.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/resume_test)
@@ -60,6 +63,7 @@ add_executable(env_tests
   mujoco_env/model_dump.cpp
   mujoco_env/test_envs.cpp
   mujoco_env/test_envs_more.cpp
+  mujoco_env/test_render.cpp
 )
 target_link_libraries(env_tests PRIVATE mdpo::env doctest::doctest)
 target_compile_definitions(env_tests PRIVATE

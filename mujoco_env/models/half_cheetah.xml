@@ -7,11 +7,18 @@
   <size nstack="300000" nuser_geom="1"/>
   <default>
     <joint solimplimit="0 0.8 0.03 0.5 2"/>
-    <geom friction="0.4 0.1 0.1" conaffinity="0" solimp="0 0.8 0.01 0.5 2"/>
+    <geom rgba="0.8 0.6 0.4 1" friction="0.4 0.1 0.1" conaffinity="0" solimp="0 0.8 0.01 0.5 2"/>
   </default>
+  <!-- Visual only (no compiled quantity of the dynamics depends on it): a checker floor to see
+       motion against, a sky, and the bodies' colour. -->
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.4 0.5 0.6" rgb2="0 0 0" width="100" height="100"/>
+    <texture name="checker" type="2d" builtin="checker" rgb1="0.12 0.16 0.2" rgb2="0.55 0.6 0.65" width="100" height="100"/>
+    <material name="floor" texture="checker" texrepeat="60 60" reflectance="0.2"/>
+  </asset>
   <worldbody>
     <light pos="0 0 3" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="40 40 40" conaffinity="1"/>
+    <geom name="floor" type="plane" material="floor" rgba="1 1 1 1" size="40 40 40" conaffinity="1"/>
     <body name="torso" pos="0 0 0.7">
       <camera name="track" mode="trackcom" pos="0 -3 0.3" xyaxes="1 0 0 0 0 1"/>
       <joint name="rootx" type="slide" axis="1 0 0" limited="false"/>

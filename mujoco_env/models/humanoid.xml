@@ -6,11 +6,18 @@
   <option timestep="0.003" integrator="RK4" solver="PGS" iterations="50"/>
   <size nstack="1370045" nuser_geom="1"/>
   <default>
-    <geom condim="1" margin="0.001"/>
+    <geom rgba="0.8 0.6 0.4 1" condim="1" margin="0.001"/>
   </default>
+  <!-- Visual only (no compiled quantity of the dynamics depends on it): a checker floor to see
+       motion against, a sky, and the bodies' colour. -->
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.4 0.5 0.6" rgb2="0 0 0" width="100" height="100"/>
+    <texture name="checker" type="2d" builtin="checker" rgb1="0.12 0.16 0.2" rgb2="0.55 0.6 0.65" width="100" height="100"/>
+    <material name="floor" texture="checker" texrepeat="30 30" reflectance="0.2"/>
+  </asset>
   <worldbody>
     <light pos="0 0 3" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="20 20 0.125" friction="1 0.1 0.1" condim="3"/>
+    <geom name="floor" type="plane" material="floor" rgba="1 1 1 1" size="20 20 0.125" friction="1 0.1 0.1" condim="3"/>
     <body name="torso" pos="0 0 1.4">
       <camera name="track" mode="trackcom" pos="0 -3 0.3" xyaxes="1 0 0 0 0 1"/>
       <camera name="side" mode="trackcom" pos="0 -4 0" xyaxes="1 0 0 0 0 1"/>

@@ -5,8 +5,20 @@
   <compiler angle="radian" inertiafromgeom="true"/>
   <option timestep="0.01" integrator="RK4"/>
   <size nstack="1270660"/>
+  <!-- Visual only (no compiled quantity of the dynamics depends on it): a checker floor to see
+       motion against, a sky, and the bodies' colour. -->
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.4 0.5 0.6" rgb2="0 0 0" width="100" height="100"/>
+    <texture name="checker" type="2d" builtin="checker" rgb1="0.12 0.16 0.2" rgb2="0.55 0.6 0.65" width="100" height="100"/>
+    <material name="floor" texture="checker" texrepeat="4 4" reflectance="0.2"/>
+  </asset>
+  <default>
+    <geom rgba="0.8 0.6 0.4 1"/>
+  </default>
   <worldbody>
-    <geom name="ground" type="plane" size="1 1 10" friction="1 0.1 0.1" contype="0" conaffinity="0"/>
+    <!-- mdpo's still view for videos (Gym renders this task with a free camera). -->
+    <camera name="fixed" pos="0 -0.55 0.75" xyaxes="1 0 0 0 0.75 0.55"/>
+    <geom name="ground" type="plane" material="floor" rgba="1 1 1 1" size="1 1 10" friction="1 0.1 0.1" contype="0" conaffinity="0"/>
     <geom name="sideS" type="capsule" fromto="-0.3 -0.3 0.01 0.3 -0.3 0.01" size="0.02" friction="1 0.1 0.1" contype="0" conaffinity="0"/>
     <geom name="sideE" type="capsule" fromto="0.3 -0.3 0.01 0.3 0.3 0.01" size="0.02" friction="1 0.1 0.1" contype="0" conaffinity="0"/>
     <geom name="sideN" type="capsule" fromto="-0.3 0.3 0.01 0.3 0.3 0.01" size="0.02" friction="1 0.1 0.1" contype="0" conaffinity="0"/>

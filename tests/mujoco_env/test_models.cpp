@@ -70,7 +70,11 @@ void check_model(const std::string& task, const std::string& model_file) {
   std::ifstream ref_file(std::string(MDPO_TEST_REFERENCE_DIR) + "/" + task + ".txt");
   REQUIRE(ref_file.good());
   const std::vector<Rec> want = parse(ref_file);
-  std::istringstream ours(dump_model(embedded_model(model_file).get()));
+  const std::shared_ptr<const mjModel> model = embedded_model(model_file);
+  std::istringstream ours(dump_model(model.get()));
+  // The one difference allowed: a camera named "fixed", mdpo's still view for videos of the tasks
+  // Gym renders with a free camera; cameras change nothing else of the compiled model.
+  const int added_cameras = mj_name2id(model.get(), mjOBJ_CAMERA, "fixed") >= 0 ? 1 : 0;
   const std::vector<Rec> got = parse(ours);
   REQUIRE(got.size() == want.size());
   int compared = 0;
@@ -84,7 +88,9 @@ void check_model(const std::string& task, const std::string& model_file) {
       if (is_name(key)) continue;
       INFO("field " << key);
       REQUIRE(got[i].fields.count(key) == 1);
-      CHECK_MESSAGE(same(got[i].fields.at(key), value),
+      const std::string want_value =
+          key == "ncam" ? std::to_string(std::stoi(value) + added_cameras) : value;
+      CHECK_MESSAGE(same(got[i].fields.at(key), want_value),
                     "ours " << got[i].fields.at(key) << ", reference " << value);
       ++compared;
     }
