@@ -12,6 +12,8 @@
 #include <ostream>
 
 #include "autodiff/threads.hpp"
+#include "mujoco_env/render.hpp"
+#include "mujoco_env/video.hpp"
 #include "rl/algorithms.hpp"
 #include "rl/config_table.hpp"
 #include "rl/counters.hpp"
@@ -76,6 +78,10 @@ Trainer::Trainer(const TrainConfig& c, std::ostream& log)
 TrainResult Trainer::run() {
   ad::set_threads(static_cast<int>(c_.threads));
   ad::set_precision(c_.precision);
+  if (c_.capture_video) {  // fail now, not at the first evaluation
+    env::require_ffmpeg();
+    env::Renderer probe(*eval_env_, 16, 16);
+  }
   begin();
   started_ = std::chrono::steady_clock::now();
   last_log_step_ = k_.step;

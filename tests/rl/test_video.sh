@@ -32,7 +32,7 @@ run=$work/Walker2d-v4
 
 # --capture-video changes no number of the run.
 args=(--env InvertedPendulum-v4 --algo mdpo-auto --total-timesteps 1200 --learning-starts 400
-  --eval-freq 400 --eval-episodes 2 --hidden 16,16)
+  --eval-freq 400 --eval-episodes 2 --checkpoint-freq 400 --hidden 16,16)
 "$mdpo" train "${args[@]}" --run-dir "$work/plain" > /dev/null 2>&1
 "$mdpo" train "${args[@]}" --run-dir "$work/video" --capture-video > /dev/null 2>&1
 cmp -s "$work/plain/eval.csv" "$work/video/eval.csv" || fail "eval.csv differs with --capture-video"
@@ -61,5 +61,8 @@ expect 2 "mdpo: Walker2d-v4 has no camera 'top' (it has: track)" "$mdpo" eval "$
   "$work/x.mp4" --camera top
 expect 1 "mdpo: video: ffmpeg not found; install it" env PATH=/nonexistent "$mdpo" eval "$run" \
   --video "$work/x.mp4"
-[[ ! -e $work/x.mp4 && -z $(ls "$work" | grep tmp || true) ]] || fail "a failed video left files"
+expect 1 "mdpo: video: ffmpeg not found; install it" env PATH=/nonexistent "$mdpo" train \
+  "${args[@]}" --run-dir "$work/no_ffmpeg" --capture-video  # at the start, not at an evaluation
+[[ ! -e $work/x.mp4 && ! -e $work/no_ffmpeg/progress.csv && -z $(ls "$work" | grep tmp || true) ]] ||
+  fail "a failed video left files"
 echo "video: 9 tasks x 50 frames, gif, png; --capture-video changes nothing; errors are one line"
