@@ -110,7 +110,7 @@ inline std::uint32_t bf16_bits(float x) {
 inline std::uint32_t bf16_pair(float lo, float hi) { return bf16_bits(lo) | bf16_bits(hi) << 16; }
 
 std::uint32_t* bf16_scratch(int slot, Index words) {
-  thread_local std::vector<std::uint32_t> buffers[2];
+  thread_local std::vector<std::uint32_t> buffers[3];
   std::vector<std::uint32_t>& v = buffers[slot];
   if (static_cast<Index>(v.size()) < words) v.resize(static_cast<std::size_t>(words));
   return v.data();
@@ -171,11 +171,22 @@ bool bf16_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, const fl
   const libxsmm_bsmmfunction kernel =
       libxsmm_bsmmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, &flags, nullptr);
   if (!kernel) return false;
-  // Transposed first by libxsmm (fast), then converted in order (vectorized).
-  untranspose(a, lda, ta, b, ldb, tb, m, k, n);
+  // A transposed A is converted first, in memory order, and then transposed as bf16 words by
+  // libxsmm: stored Aᵀ (k x m) holds each row of A contiguously, so its bf16 pairs along k are
+  // already VNNI words, and transposing the words (k2/2 x m) gives A's VNNI layout with half the
+  // bytes of transposing the floats (256³ Aᵀ: 109-124 µs against 129-157). A transposed B is
+  // transposed as floats first: libxsmm's 16-bit transpose is slower than that (148-163 µs
+  // against 124-142).
   std::uint32_t* av = bf16_scratch(0, m * k2 / 2);
   auto* bv = reinterpret_cast<std::uint16_t*>(bf16_scratch(1, (k2 * n + 1) / 2));
-  a_to_vnni(av, a, lda, m, k);
+  if (ta) {
+    std::uint32_t* t = bf16_scratch(2, m * k2 / 2);
+    b_to_bf16(reinterpret_cast<std::uint16_t*>(t), a, lda, k, m);  // m columns of k2
+    libxsmm_otrans(av, t, 4, k2 / 2, m, k2 / 2, m);
+  } else {
+    a_to_vnni(av, a, lda, m, k);
+  }
+  untranspose(a, lda, false, b, ldb, tb, m, k, n);
   b_to_bf16(bv, b, ldb, k, n);
   kernel(reinterpret_cast<const libxsmm_bfloat16*>(av),
          reinterpret_cast<const libxsmm_bfloat16*>(bv), c);

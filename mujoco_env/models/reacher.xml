@@ -38,7 +38,7 @@
     <body name="target" pos="0.1 -0.1 0.01">
       <joint name="target_x" type="slide" axis="1 0 0" limited="true" range="-0.27 0.27" ref="0.1"/>
       <joint name="target_y" type="slide" axis="0 1 0" limited="true" range="-0.27 0.27" ref="-0.1"/>
-      <geom name="target" type="sphere" size="0.009 0 0" friction="1 0.1 0.1" contype="0" conaffinity="0"/>
+      <geom name="target" type="sphere" size="0.009 0 0" rgba="0.9 0.2 0.2 1" friction="1 0.1 0.1" contype="0" conaffinity="0"/>
     </body>
   </worldbody>
   <actuator>
