@@ -2,8 +2,8 @@
 # Videos: `mdpo eval --video` writes a 50-frame H.264 MP4 of every task that ffprobe reads with
 # the right frame count, size and rate (Gym's 1/dt); --gif and --frame too; `mdpo train
 # --capture-video` leaves eval.csv and progress.csv identical to a run without it (wall-clock
-# columns aside) and writes one video per evaluation; bad video flags and a missing ffmpeg are
-# one-line errors.
+# columns aside) and writes one video per evaluation; bad video flags, a missing ffmpeg and a
+# missing GL driver (glvnd pointed at no EGL vendor) are one-line errors.
 set -euo pipefail
 mdpo=$1
 work=$2
@@ -61,6 +61,8 @@ expect 2 "mdpo: Walker2d-v4 has no camera 'top' (it has: track)" "$mdpo" eval "$
   "$work/x.mp4" --camera top
 expect 1 "mdpo: video: ffmpeg not found; install it" env PATH=/nonexistent "$mdpo" eval "$run" \
   --video "$work/x.mp4"
+expect 1 "mdpo: render: no EGL display (Mesa's surfaceless platform); install Mesa's EGL" \
+  env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent "$mdpo" eval "$run" --video "$work/x.mp4"
 expect 1 "mdpo: video: ffmpeg not found; install it" env PATH=/nonexistent "$mdpo" train \
   "${args[@]}" --run-dir "$work/no_ffmpeg" --capture-video  # at the start, not at an evaluation
 [[ ! -e $work/x.mp4 && ! -e $work/no_ffmpeg/progress.csv && -z $(ls "$work" | grep tmp || true) ]] ||
