@@ -246,7 +246,10 @@ std::vector<Index> parse_hidden(const std::string& v) {
 
 std::string hidden_text(const std::vector<Index>& h) {
   std::string s;
-  for (const Index n : h) s += (s.empty() ? "" : ",") + std::to_string(n);
+  for (const Index n : h) {
+    if (!s.empty()) s += ',';
+    s += std::to_string(n);
+  }
   return s;
 }
 
