@@ -43,11 +43,13 @@ std::string last_line(const std::string& file) {
 
 }  // namespace
 
-void require_ffmpeg() {
-  if (find_ffmpeg().empty()) {
+std::string require_ffmpeg() {
+  std::string ffmpeg = find_ffmpeg();
+  if (ffmpeg.empty()) {
     throw std::runtime_error(
         "video: ffmpeg not found; install it (scripts/install-deps, Debian package ffmpeg)");
   }
+  return ffmpeg;
 }
 
 VideoFormat video_format(const std::string& path) {
@@ -60,8 +62,7 @@ VideoFormat video_format(const std::string& path) {
 VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
     : path_(path), width_(width), height_(height) {
   const VideoFormat format = video_format(path);
-  require_ffmpeg();
-  const std::string ffmpeg = find_ffmpeg();
+  const std::string ffmpeg = require_ffmpeg();
   temp_ = path + ".tmp." + std::to_string(::getpid());
   log_ = temp_ + ".log";
   const std::string size = std::to_string(width) + "x" + std::to_string(height);

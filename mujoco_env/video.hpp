@@ -16,8 +16,9 @@ namespace mdpo::env {
 
 enum class VideoFormat { kMp4, kGif, kPng };
 
-// Throws the one-line error of a missing ffmpeg (a run with --capture-video checks at its start).
-void require_ffmpeg();
+// ffmpeg's path on PATH; throws the one-line error of a missing ffmpeg (a run with
+// --capture-video checks at its start).
+std::string require_ffmpeg();
 
 // The format a file name asks for (.mp4, .gif or .png); std::invalid_argument for any other.
 VideoFormat video_format(const std::string& path);

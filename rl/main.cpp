@@ -13,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "mujoco_env/video.hpp"
 #include "rl/trainer.hpp"
 #include "rl/video.hpp"
 
@@ -115,12 +114,8 @@ int eval(const std::vector<std::string>& args) {
     } else if (flag == "--seed") {
       seed = eval_int(flag, s, 0, ~0ull);  // any 64-bit value
     } else if (flag == "--video" || flag == "--gif" || flag == "--frame") {
-      using mdpo::env::VideoFormat;
-      const auto [format, ext] = flag == "--video" ? std::pair{VideoFormat::kMp4, ".mp4"}
-                                 : flag == "--gif" ? std::pair{VideoFormat::kGif, ".gif"}
-                                                   : std::pair{VideoFormat::kPng, ".png"};
-      const bool named = s.size() > 4 && s.compare(s.size() - 4, 4, ext) == 0;
-      if (!named || mdpo::env::video_format(s) != format) {
+      const std::string ext = flag == "--video" ? ".mp4" : flag == "--gif" ? ".gif" : ".png";
+      if (s.size() <= 4 || s.compare(s.size() - 4, 4, ext) != 0) {
         throw UsageError(flag + " " + s + ": expected a " + ext + " file");
       }
       video.files.push_back(s);
