@@ -9,15 +9,24 @@
 #   examples/run_paper.sh status         each run's state and step
 #   examples/run_paper.sh aggregate      figures and tables into examples/results/paper/
 #
+# EXPERIMENT=bf16 runs examples/sweeps/bf16.json the same way instead (issue 13's learning check:
+# 300k steps, so its first stage is all of it), in $HOME/mdpo-bf16, results in
+# examples/results/bf16/; each experiment pins its own binary.
+#
 # Everything lives in one fixed folder outside the checkout, PAPER_DIR (default
-# $HOME/mdpo-paper), so the next session on the machine resumes it: src/ (this commit's source,
-# from git archive), build/rl/mdpo (the pinned binary: rebuilding the checkout never changes a
+# $HOME/mdpo-$EXPERIMENT), so the next session on the machine resumes it: src/ (this commit's
+# source, from git archive), build/rl/mdpo (the pinned binary: rebuilding the checkout never changes a
 # running experiment), sweep/ (the runs, checkpoints included), run.log. The runs use nice 19.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-P=${PAPER_DIR:-$HOME/mdpo-paper}
+name=${EXPERIMENT:-paper}
+if [[ $name != paper && $name != bf16 ]]; then
+  echo "run_paper.sh: EXPERIMENT must be paper or bf16, got '$name'" >&2
+  exit 2
+fi
+P=${PAPER_DIR:-$HOME/mdpo-$name}
 stage1=300000
-sweep_file=examples/sweeps/paper.json
+sweep_file=examples/sweeps/$name.json
 
 pin() {
   [[ -x $P/build/rl/mdpo ]] && return
@@ -66,15 +75,17 @@ case ${1:-} in
   continue) running && kill -CONT -- "-$(cat "$P/pgid")" ;;
   status) MDPO=$P/build/rl/mdpo "$P/src/scripts/sweep" status "$P/src/$sweep_file" --dir "$P/sweep" ;;
   aggregate)
-    out=$repo/examples/results/paper
+    out=$repo/examples/results/$name
     mkdir -p "$out/runs"
     "$repo/scripts/aggregate" "$P/sweep" --until $stage1 --out "$out/300k" \
       --budgets 100000,200000,300000
-    "$repo/scripts/aggregate" "$P/sweep" --out "$out/1M" --budgets 100000,300000,500000,1000000
+    if [[ $name == paper ]]; then
+      "$repo/scripts/aggregate" "$P/sweep" --out "$out/1M" --budgets 100000,300000,500000,1000000
+    fi
     for run in "$P"/sweep/runs/*/; do  # the small outputs only: never a checkpoint
       mkdir -p "$out/runs/$(basename "$run")"
       cp "$run"/{config.json,progress.csv,eval.csv} "$out/runs/$(basename "$run")/"
     done
     ;;
-  *) sed -n 2,16p "$0" >&2; exit 2 ;;
+  *) sed -n 2,20p "$0" >&2; exit 2 ;;
 esac
