@@ -10,6 +10,7 @@ mdpo_add_library(autodiff autodiff
   gradcheck.cpp
   threads.cpp
   gemm.cpp
+  gemm_pack.cpp
 )
 # OpenMP runs the threads of ad::set_threads: large products split by columns, linear_pair
 # layers one per thread. One thread by default.

@@ -16,6 +16,7 @@ add_executable(autodiff_tests
   autodiff/test_gradcheck.cpp
   autodiff/test_float.cpp
   autodiff/test_gemm.cpp
+  autodiff/test_gemm_pack.cpp
 )
 target_link_libraries(autodiff_tests PRIVATE mdpo::autodiff doctest::doctest)
 if(MDPO_HAVE_LIBXSMM)
