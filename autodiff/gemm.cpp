@@ -62,31 +62,15 @@ Precision precision() { return g_precision; }
 #ifdef MDPO_HAVE_LIBXSMM
 namespace {
 
-// libxsmm's kernels read A untransposed: a transposed operand is first copied into this
-// thread's buffer, which grows to the largest operand once and is reused after.
-float* transpose_scratch(int slot, Index size) {
-  thread_local std::vector<float> buffers[2];
-  std::vector<float>& v = buffers[slot];
-  if (static_cast<Index>(v.size()) < size) v.resize(static_cast<std::size_t>(size));
-  return v.data();
-}
-
-// A transposed operand made a dense plain one in this thread's scratch: A stored k x m (leading
-// dimension lda) becomes m x k, B stored n x k becomes k x n, their leading dimensions m and k.
-void untranspose(const float*& a, Index& lda, bool ta, const float*& b, Index& ldb, bool tb,
-                 Index m, Index k, Index n) {
-  if (ta) {
-    float* t = transpose_scratch(0, m * k);
-    detail::transpose(t, m, a, lda, k, m);
-    a = t;
-    lda = m;
-  }
-  if (tb) {
-    float* t = transpose_scratch(1, k * n);
-    detail::transpose(t, k, b, ldb, n, k);
-    b = t;
-    ldb = k;
-  }
+// libxsmm 1.17's float kernels read a transposed B themselves (LIBXSMM_GEMM_FLAG_TRANS_B, at
+// the plain kernel's speed), but not a transposed A: that one is first copied into this
+// thread's buffer, which grows to the largest operand once and is reused after. A stored k x m
+// (leading dimension lda) becomes m x k, leading dimension m.
+const float* untranspose_a(const float* a, Index lda, Index m, Index k) {
+  thread_local std::vector<float> buffer;
+  if (static_cast<Index>(buffer.size()) < m * k) buffer.resize(static_cast<std::size_t>(m * k));
+  detail::transpose(buffer.data(), m, a, lda, k, m);
+  return buffer.data();
 }
 
 // Where Eigen wins (bench_gemm, 1 thread): a single output column (a matrix-vector product), and
@@ -136,15 +120,14 @@ bool detail::fast_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, 
     return bf16_gemm(c, ldc, a, lda, ta, b, ldb, tb, m, k, n, add);
   }
   if (!g_fast || eigen_is_faster(ta, n)) return false;
-  // Leading dimensions as they are; a transposed operand is made a dense plain one first.
-  const libxsmm_blasint mm = m, nn = n, kk = k, ld_a = ta ? m : lda, ld_b = tb ? k : ldb,
-                        ld_c = ldc;
+  // Leading dimensions as they are; a transposed A is made a dense plain one first.
+  const libxsmm_blasint mm = m, nn = n, kk = k, ld_a = ta ? m : lda, ld_b = ldb, ld_c = ldc;
   const float alpha = 1, beta = add ? 1.f : 0.f;
+  const int flags = tb ? LIBXSMM_GEMM_FLAG_TRANS_B : LIBXSMM_GEMM_FLAG_NONE;
   const libxsmm_smmfunction kernel =
-      libxsmm_smmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, nullptr, nullptr);
+      libxsmm_smmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, &flags, nullptr);
   if (!kernel) return false;
-  untranspose(a, lda, ta, b, ldb, tb, m, k, n);
-  kernel(a, b, c);
+  kernel(ta ? untranspose_a(a, lda, m, k) : a, b, c);
   return true;
 }
 #else
