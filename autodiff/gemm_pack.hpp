@@ -11,7 +11,7 @@
 namespace mdpo::ad::detail {
 
 // out (cols x rows, column-major, leading dimension ldo) = the transpose of in (rows x cols,
-// column-major, leading dimension ldi). 256 x 256: 3x faster than libxsmm_otrans (bench_gemm).
+// column-major, leading dimension ldi). 256 x 256: 10 us against libxsmm_otrans' 30 (bench_gemm).
 void transpose(float* out, Index ldo, const float* in, Index ldi, Index rows, Index cols);
 
 // x rounded to bfloat16, nearest even (the top 16 bits kept). NaN and infinity are never met: a

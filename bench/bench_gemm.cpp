@@ -28,7 +28,9 @@
 #include <new>
 #include <string>
 #include <unordered_map>
+
 #include <vector>
+#include "autodiff/gemm_pack.hpp"
 
 #include <libxsmm.h>
 
@@ -342,5 +344,16 @@ int main(int argc, char** argv) {
   std::printf("\noneDNN implementations:\n");
   for (const auto& s : impls) std::printf("  %s\n", s.c_str());
   std::printf("oneDNN heap allocations per matmul execute(): %ld\n", dnnl_allocs);
+  // The copy a transposed operand costs (autodiff/gemm_pack.hpp against libxsmm's own).
+  const Mat in = Mat::Random(256, 256);
+  Mat out(256, 256);
+  const double tiles =
+      best_seconds([&] { mdpo::ad::detail::transpose(out.data(), 256, in.data(), 256, 256, 256); },
+                   rounds, reps);
+  const double otrans = best_seconds(
+      [&] { libxsmm_otrans(out.data(), in.data(), sizeof(float), 256, 256, 256, 256); }, rounds,
+      reps);
+  std::printf("256 x 256 float transpose: mdpo %.1f us, libxsmm_otrans %.1f us\n", tiles * 1e6,
+              otrans * 1e6);
   return 0;
 }
