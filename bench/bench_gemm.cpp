@@ -28,11 +28,11 @@
 #include <new>
 #include <string>
 #include <unordered_map>
-
 #include <vector>
-#include "autodiff/gemm_pack.hpp"
 
 #include <libxsmm.h>
+
+#include "autodiff/gemm_pack.hpp"
 
 namespace {
 
