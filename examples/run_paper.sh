@@ -8,6 +8,7 @@
 #   examples/run_paper.sh pause|continue SIGSTOP / SIGCONT (around a benchmark)
 #   examples/run_paper.sh status         each run's state and step
 #   examples/run_paper.sh aggregate      figures and tables into examples/results/paper/
+#                                        (bf16: comparison.md and 300k/, against the fp32 runs)
 #
 # EXPERIMENT=bf16 runs examples/sweeps/bf16.json the same way instead (issue 13's learning check:
 # 300k steps, so its first stage is all of it), in $HOME/mdpo-bf16, results in
@@ -77,15 +78,19 @@ case ${1:-} in
   aggregate)
     out=$repo/examples/results/$name
     mkdir -p "$out/runs"
-    "$repo/scripts/aggregate" "$P/sweep" --until $stage1 --out "$out/300k" \
-      --budgets 100000,200000,300000
-    if [[ $name == paper ]]; then
-      "$repo/scripts/aggregate" "$P/sweep" --out "$out/1M" --budgets 100000,300000,500000,1000000
-    fi
     for run in "$P"/sweep/runs/*/; do  # the small outputs only: never a checkpoint
       mkdir -p "$out/runs/$(basename "$run")"
-      cp "$run"/{config.json,progress.csv,eval.csv} "$out/runs/$(basename "$run")/"
+      for f in config.json progress.csv eval.csv; do
+        if [[ -f $run/$f ]]; then cp "$run/$f" "$out/runs/$(basename "$run")/"; fi
+      done
     done
+    if [[ $name == paper ]]; then
+      "$repo/scripts/aggregate" "$P/sweep" --until $stage1 --out "$out/300k" \
+        --budgets 100000,200000,300000
+      "$repo/scripts/aggregate" "$P/sweep" --out "$out/1M" --budgets 100000,300000,500000,1000000
+    else  # bf16 beside the paper sweep's fp32 runs of the same configs and seeds
+      python3 "$out/summary.py" --figure "$out/300k" > "$out/comparison.md"
+    fi
     ;;
   *) sed -n 2,20p "$0" >&2; exit 2 ;;
 esac

@@ -1,0 +1,102 @@
+#!/usr/bin/python3
+"""Issue 13's learning check: Walker2d-v4 SAC and MDPO-Auto, seeds 0-2, --precision bf16 against
+the paper sweep's fp32 runs of the same configs and seeds, at 100k, 200k and 300k env steps.
+
+  python3 examples/results/bf16/summary.py [--bf16 RUNS] [--fp32 RUNS] [--figure DIR]
+
+RUNS are folders of <algorithm>__Walker2d-v4__seed<k> runs (defaults: runs/ beside this file,
+and examples/results/paper/runs). Prints a markdown table: mean +- 1.96 std / sqrt(n) of the
+deterministic evaluation return at each budget over the seeds that reached it, and whether the
+two precisions lie within each other's 95% intervals (each mean inside the other's interval).
+--figure DIR also draws both on one plot, through scripts/aggregate, into DIR.
+"""
+import argparse
+import csv
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
+ALGOS = ["sac", "mdpo-auto"]
+SEEDS = [0, 1, 2]
+BUDGETS = [100000, 200000, 300000]
+
+
+def run_dir(root, algo, seed):
+    return os.path.join(root, f"{algo}__Walker2d-v4__seed{seed}")
+
+
+def returns_at(path):
+    """{env_step: mean evaluation return} of one run's eval.csv ({} if it has none yet)."""
+    f = os.path.join(path, "eval.csv")
+    if not os.path.exists(f):
+        return {}
+    with open(f, newline="") as fh:
+        return {int(r["env_step"]): float(r["return_mean"]) for r in csv.DictReader(fh)}
+
+
+def mean_ci(xs):
+    n = len(xs)
+    m = sum(xs) / n
+    if n < 2:
+        return m, float("nan")
+    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1))
+    return m, 1.96 * sd / math.sqrt(n)
+
+
+def cell(xs):
+    if not xs:
+        return "–", None
+    m, h = mean_ci(xs)
+    return (f"{m:.0f} ± {h:.0f} (n = {len(xs)})" if len(xs) > 1 else f"{m:.0f} (n = 1)"), (m, h)
+
+
+def verdict(a, b):
+    if a is None or b is None or math.isnan(a[1]) or math.isnan(b[1]):
+        return "–"
+    inside = abs(a[0] - b[0]) <= min(a[1], b[1])
+    overlap = abs(a[0] - b[0]) <= a[1] + b[1]
+    return "yes" if inside else ("intervals overlap, means not inside" if overlap else "**no**")
+
+
+def figure(bf16, fp32, out):
+    with tempfile.TemporaryDirectory() as tmp:
+        os.makedirs(os.path.join(tmp, "runs"))
+        for algo in ALGOS:
+            for seed in SEEDS:
+                for src, tag in ((run_dir(fp32, algo, seed), "fp32"),
+                                 (run_dir(bf16, algo + "-bf16", seed), "bf16")):
+                    if os.path.exists(os.path.join(src, "eval.csv")):
+                        os.symlink(src, run_dir(os.path.join(tmp, "runs"), f"{algo}-{tag}", seed))
+        subprocess.run([os.path.join(REPO, "scripts", "aggregate"), tmp, "--until", "300000",
+                        "--out", out, "--budgets", ",".join(map(str, BUDGETS))], check=True,
+                       stdout=subprocess.DEVNULL)  # it writes its own results.md
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--bf16", default=os.path.join(HERE, "runs"))
+    p.add_argument("--fp32", default=os.path.join(REPO, "examples", "results", "paper", "runs"))
+    p.add_argument("--figure", help="also draw both precisions into this folder")
+    a = p.parse_args()
+    for d in (a.bf16, a.fp32):
+        if not os.path.isdir(d):
+            sys.exit(f"summary.py: {d}: no such folder")
+    print("| algorithm | env steps | fp32 | bf16 | within each other's 95% interval |")
+    print("|---|---|---|---|---|")
+    for algo in ALGOS:
+        fp = [returns_at(run_dir(a.fp32, algo, s)) for s in SEEDS]
+        bf = [returns_at(run_dir(a.bf16, algo + "-bf16", s)) for s in SEEDS]
+        for budget in BUDGETS:
+            f_text, f = cell([r[budget] for r in fp if budget in r])
+            b_text, b = cell([r[budget] for r in bf if budget in r])
+            print(f"| {algo} | {budget // 1000}k | {f_text} | {b_text} | {verdict(f, b)} |")
+    if a.figure:
+        figure(a.bf16, a.fp32, a.figure)
+
+
+if __name__ == "__main__":
+    main()
