@@ -20,6 +20,12 @@ if(MDPO_HAVE_LIBXSMM)
   target_include_directories(mdpo_autodiff PRIVATE ${MDPO_XSMM_INCLUDE})
   target_link_libraries(mdpo_autodiff PUBLIC ${MDPO_XSMM_LIB} ${MDPO_XSMM_NOBLAS_LIB} ${CMAKE_DL_LIBS})
 endif()
+# gemm_pack.cpp's AVX-512 code (function target attributes, in every build) meets the same GCC 12
+# false warning inside its intrinsics as a native build (top-level CMakeLists.txt, bug 105593).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_source_files_properties(gemm_pack.cpp PROPERTIES
+    COMPILE_OPTIONS "-Wno-uninitialized;-Wno-maybe-uninitialized")
+endif()
 # Eigen takes its matrix-product packing buffers from the stack up to this size (bytes), from
 # the heap above it. 1 MiB covers every product at mdpo's sizes; see tensor.hpp.
 target_compile_definitions(mdpo_autodiff PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=1048576)

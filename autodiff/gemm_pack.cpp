@@ -130,6 +130,23 @@ MDPO_BF16 inline __m512i pairs_across(const float* x, const float* y, Index coun
   return _mm512_permutexvar_epi16(interleave, (__m512i)_mm512_cvtne2ps_pbh(yv, xv));
 }
 
+// The transposed layouts, in 16 x 16 tiles: for each tile, load(a, b0, nb) gives the 16 words
+// (a, b0..b0+nb) of row a (zero past nb); transposed, word (a, b) goes to out[b ldo + a].
+template <class Load>
+MDPO_BF16 void word_tiles(std::uint32_t* out, Index ldo, Index na, Index nb, const Load& load) {
+  for (Index a0 = 0; a0 < na; a0 += 16) {
+    const Index ca = std::min<Index>(16, na - a0);
+    for (Index b0 = 0; b0 < nb; b0 += 16) {
+      const Index cb = std::min<Index>(16, nb - b0);
+      __m512i w[16];
+      for (Index a = 0; a < 16; ++a) w[a] = a < ca ? load(a0 + a, b0, cb) : _mm512_setzero_si512();
+      transpose16(w);
+      for (Index b = 0; b < cb; ++b)
+        _mm512_mask_storeu_epi32(out + (b0 + b) * ldo + a0, first(ca), w[b]);
+    }
+  }
+}
+
 // Words from pairs of consecutive columns (2p, 2p+1) of x (rows x k floats, a column k absent
 // for an odd k): word (p, r) to out[p ldp + r], column pair by column pair; transposed, to
 // out[r ldp + p] instead, in tiles of 16 x 16 words.
@@ -151,25 +168,10 @@ MDPO_BF16 void words_across(std::uint32_t* out, Index ldp, bool transposed, cons
     }
     return;
   }
-  for (Index p0 = 0; p0 < np; p0 += 16) {
-    const Index cp = std::min<Index>(16, np - p0);
-    for (Index r0 = 0; r0 < rows; r0 += 16) {
-      const Index cr = std::min<Index>(16, rows - r0);
-      __m512i w[16];
-      for (Index p = 0; p < 16; ++p) {
-        if (p >= cp) {
-          w[p] = _mm512_setzero_si512();
-          continue;
-        }
-        const Index col = 2 * (p0 + p);
-        const float* y = col + 1 < k ? x + (col + 1) * ldx + r0 : nullptr;
-        w[p] = pairs_across(x + col * ldx + r0, y, cr);
-      }
-      transpose16(w);
-      for (Index r = 0; r < cr; ++r)
-        _mm512_mask_storeu_epi32(out + (r0 + r) * ldp + p0, first(cp), w[r]);
-    }
-  }
+  word_tiles(out, ldp, np, rows, [x, ldx, k](Index p, Index r0, Index cr) MDPO_BF16 {
+    const float* y = 2 * p + 1 < k ? x + (2 * p + 1) * ldx + r0 : nullptr;
+    return pairs_across(x + 2 * p * ldx + r0, y, cr);
+  });
 }
 
 // Words from the columns of x (k floats each, pairs of consecutive ones): word (c, p) to
@@ -192,20 +194,9 @@ MDPO_BF16 void words_along(std::uint32_t* out, Index ldp, bool transposed, const
     }
     return;
   }
-  for (Index c0 = 0; c0 < cols; c0 += 16) {
-    const Index cc = std::min<Index>(16, cols - c0);
-    for (Index p0 = 0; p0 < np; p0 += 16) {
-      const Index cp = std::min<Index>(16, np - p0);
-      __m512i w[16];
-      for (Index c = 0; c < 16; ++c) {
-        w[c] =
-            c < cc ? pairs_along(x + (c0 + c) * ldx + 2 * p0, k - 2 * p0) : _mm512_setzero_si512();
-      }
-      transpose16(w);
-      for (Index p = 0; p < cp; ++p)
-        _mm512_mask_storeu_epi32(out + (p0 + p) * ldp + c0, first(cc), w[p]);
-    }
-  }
+  word_tiles(out, ldp, cols, np, [x, ldx, k](Index c, Index p0, Index) MDPO_BF16 {
+    return pairs_along(x + c * ldx + 2 * p0, k - 2 * p0);
+  });
 }
 
 }  // namespace
