@@ -58,12 +58,22 @@ MatF run(const Case& c, const MatF& a, const MatF& b, const MatF& c0) {
 
 TEST_CASE("product: libxsmm's kernels agree with Eigen's in every orientation the engine uses") {
   const std::vector<Case> cases = {
-      {256, 17, 256, false, false, false}, {256, 256, 256, false, false, true},
-      {17, 256, 256, true, false, true},   {256, 256, 256, true, false, false},
-      {256, 256, 23, false, true, true},   {256, 256, 256, false, true, false},
-      {256, 256, 6, false, false, false},  {256, 6, 256, false, true, true},
-      {256, 256, 1, false, false, false},  {256, 256, 6, true, false, true},
-      {7, 5, 3, false, false, true},       {64, 33, 96, true, true, false}};
+      {256, 17, 256, false, false, false},
+      {256, 256, 256, false, false, true},
+      {17, 256, 256, true, false, true},
+      {256, 256, 256, true, false, false},
+      {256, 256, 23, false, true, true},
+      {256, 256, 256, false, true, false},
+      {256, 256, 6, false, false, false},
+      {256, 6, 256, false, true, true},
+      {256, 256, 1, false, false, false},
+      {256, 256, 6, true, false, true},
+      {7, 5, 3, false, false, true},
+      {64, 33, 96, true, true, false},
+      // Inner sizes above 256 go in slices (gemm.cpp): two, a remainder, four.
+      {64, 512, 48, false, false, false},
+      {40, 300, 64, true, false, true},
+      {48, 1024, 40, false, true, true}};
   for (const Case& c : cases) {
     INFO(c.m, "x", c.k, "x", c.n, c.ta ? " At" : "", c.tb ? " Bt" : "", c.add ? " +=" : "");
     const Operands o(c);
