@@ -121,34 +121,43 @@ bool detail::fast_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, 
     return bf16_gemm(c, ldc, a, lda, ta, b, ldb, tb, m, k, n, add);
   }
   if (!g_fast || eigen_is_faster(ta, n)) return false;
-  // Leading dimensions as they are; a transposed A is made a dense plain one first. An inner
-  // size above kDepth goes in slices of kDepth, each onto the last one's sum: libxsmm's kernels
-  // stream all of A once per panel of C's columns, and A's slice then stays in L2 (256 x 1024 x
-  // 1024 at hidden 1024: 180 against 143 GFLOP/s). The sums are the same, term for term in the
-  // same order: a slice's kernel starts from the float C the last one stored.
-  constexpr Index kDepth = 256;
-  const libxsmm_blasint mm = m, nn = n, ld_a = ta ? m : lda, ld_b = ldb, ld_c = ldc;
+  // Leading dimensions as they are; a transposed A is made a dense plain one first. Products
+  // of more than kTile rows or inner size go in tiles of A, each row slice of C summed over its
+  // inner slices in order: libxsmm's kernels do no cache blocking (they stream all of A once per
+  // panel of C's columns), and a tile of A stays in L2. Standalone, libxsmm 1.17: 256 x 1024 x
+  // 1024 at 180 against 143 GFLOP/s, 1024 x 256 x 1024 at 195 against 142-153. The sums are the
+  // same bit for bit: an inner slice's kernel starts from the float C the previous one stored,
+  // and the last row slice takes the rows left over (kTile to 2 kTile - 1 rows), since a kernel
+  // for a short slice of its own (1-16 rows) accumulates those rows differently (measured).
+  constexpr Index kTile = 256;
+  const libxsmm_blasint ld_a = ta ? m : lda, ld_b = ldb, ld_c = ldc;
   const float alpha = 1;
   const int flags = tb ? LIBXSMM_GEMM_FLAG_TRANS_B : LIBXSMM_GEMM_FLAG_NONE;
-  auto kernel_for = [&](Index p) {  // the slice at p: its depth, and onto C or onto zero
-    const libxsmm_blasint kk = std::min(kDepth, k - p);
-    const float beta = add || p > 0 ? 1.f : 0.f;
-    return libxsmm_smmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, &flags, nullptr);
+  auto tiles = [&](auto&& f) {  // f(kernel, row i, inner p) over every tile, in order
+    const Index row_slices = std::max<Index>(1, m / kTile);
+    for (Index t = 0; t < row_slices; ++t) {
+      const Index i = t * kTile;
+      const libxsmm_blasint mm = t + 1 < row_slices ? kTile : m - i, nn = n;
+      for (Index p = 0; p < k; p += kTile) {
+        const libxsmm_blasint kk = std::min(kTile, k - p);
+        const float beta = add || p > 0 ? 1.f : 0.f;  // onto C, or onto the last slice's sum
+        if (!f(libxsmm_smmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, &flags, nullptr),
+               i, p)) {
+          return false;
+        }
+      }
+    }
+    return true;
   };
-  // At most three kinds of slice (the first, the middle ones, the last), all found before any
-  // is run: without a kernel, nothing is done and Eigen does the product.
-  const Index last = (k - 1) / kDepth * kDepth;
-  const libxsmm_smmfunction first = kernel_for(0),
-                            middle = last > kDepth ? kernel_for(kDepth) : first,
-                            end = last > 0 ? kernel_for(last) : first;
-  if (!first || !middle || !end) return false;
+  // Every kernel found before any runs (libxsmm caches them): without one, nothing is done and
+  // Eigen does the product.
+  if (!tiles([](libxsmm_smmfunction f, Index, Index) { return f != nullptr; })) return false;
   const float* a_plain = ta ? untranspose_a(a, lda, m, k) : a;
-  for (Index p = 0; p <= last; p += kDepth) {
-    const libxsmm_smmfunction kernel = p == 0 ? first : p == last ? end : middle;
-    // Slice p of A (its columns p..) and of op(B) (its rows p..: stored columns p.. if tb).
-    kernel(a_plain + p * ld_a, b + (tb ? p * ldb : p), c);
-  }
-  return true;
+  // Tile (i, p): rows i.. and columns p.. of A, rows p.. of op(B) (stored columns p.. if tb).
+  return tiles([&](libxsmm_smmfunction f, Index i, Index p) {
+    f(a_plain + i + p * ld_a, b + (tb ? p * ldb : p), c + i);
+    return true;
+  });
 }
 #else
 bool detail::fast_gemm(float*, Index, const float*, Index, bool, const float*, Index, bool, Index,

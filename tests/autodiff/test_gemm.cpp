@@ -70,10 +70,13 @@ TEST_CASE("product: libxsmm's kernels agree with Eigen's in every orientation th
       {256, 256, 6, true, false, true},
       {7, 5, 3, false, false, true},
       {64, 33, 96, true, true, false},
-      // Inner sizes above 256 go in slices (gemm.cpp): two, a remainder, four.
+      // Above 256 rows or inner size, tiles (gemm.cpp): two, a remainder, four; both at once.
       {64, 512, 48, false, false, false},
       {40, 300, 64, true, false, true},
-      {48, 1024, 40, false, true, true}};
+      {48, 1024, 40, false, true, true},
+      {300, 40, 64, false, false, true},
+      {520, 300, 20, true, false, false},
+      {600, 512, 17, false, true, true}};
   for (const Case& c : cases) {
     INFO(c.m, "x", c.k, "x", c.n, c.ta ? " At" : "", c.tb ? " Bt" : "", c.add ? " +=" : "");
     const Operands o(c);
