@@ -8,7 +8,7 @@ namespace mdpo::ad::detail {
 
 namespace {
 
-// ---- The plain loops: any CPU, and the reference the tests hold the tiles to. ----
+// ---- The plain loops, for a CPU without AVX-512 (BF16): the same bits, one at a time. ----
 
 void transpose_loop(float* out, Index ldo, const float* in, Index ldi, Index rows, Index cols) {
   for (Index j = 0; j < cols; ++j) {
@@ -90,6 +90,7 @@ MDPO_AVX512 inline void transpose16(__m512i r[16]) {
   }
 }
 
+// transpose() in 16 x 16 tiles, the edges masked.
 MDPO_AVX512 void transpose_tiles(float* out, Index ldo, const float* in, Index ldi, Index rows,
                                  Index cols) {
   for (Index j = 0; j < cols; j += 16) {
@@ -115,7 +116,8 @@ MDPO_BF16 inline __m512i pairs_along(const float* x, Index count) {
   return (__m512i)_mm512_cvtne2ps_pbh(hi, lo);
 }
 
-// 16 words from two float vectors x, y (count values each, y absent past k): (x[w], y[w]).
+// 16 words (x[w], y[w]) from count floats of x and of y (zeros past count; all of y zero if
+// y is null: the pad of an odd k).
 MDPO_BF16 inline __m512i pairs_across(const float* x, const float* y, Index count) {
   // cvtne2ps(y, x) holds x in its low 16 lanes and y in its high 16; interleaving them gives
   // the pairs.
