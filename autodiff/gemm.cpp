@@ -75,7 +75,8 @@ const float* untranspose_a(const float* a, Index lda, Index m, Index k) {
 }
 
 // Where Eigen wins (bench_gemm, 1 thread): a single output column (a matrix-vector product), and
-// Aᵀ B with few output columns, where the copy of A costs more than the product saves.
+// Aᵀ B with few output columns, where the copy of A costs as much as the product saves (with
+// the tiled transpose, 256x256x6 Aᵀ took 13.2 µs on libxsmm against Eigen's 12.9).
 bool eigen_is_faster(bool ta, Index n) { return n < 2 || (ta && n < 16); }
 
 // bf16 pays where both k and n are at least 16 (bench_update's BM_SacGemmShape, 1 thread: 256^3
