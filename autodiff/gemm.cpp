@@ -85,6 +85,29 @@ bool eigen_is_faster(bool ta, Index n) { return n < 2 || (ta && n < 16); }
 // networks' output layers (2% of an update's multiply-adds), stay fp32.
 bool bf16_pays(Index k, Index n) { return k >= 16 && n >= 16; }
 
+// Products of more than kTile rows or inner size go in tiles of A, each row slice of C summed
+// over its inner slices in order: libxsmm's kernels do no cache blocking (they stream all of A
+// once per panel of C's columns), and a tile of A stays in L2. Standalone, libxsmm 1.17: 256 x
+// 1024 x 1024 at 180 against 143 GFLOP/s, 1024 x 256 x 1024 at 195 against 142-153. The sums
+// are the same bit for bit: an inner slice's kernel starts from the float C the previous one
+// stored, and the last row slice takes the rows left over (kTile to 2 kTile - 1 rows), since a
+// kernel for a short slice of its own (1-16 rows) accumulates those rows differently (measured).
+constexpr Index kTile = 256;
+
+// f(rows, depth, beta, i, p) for tile (i, p), rows i.. and inner slice p.., in order; beta is 1
+// onto C (add) or onto the previous slice's sum, else 0. Stops at the first f that is false.
+template <class F>
+bool for_tiles(Index m, Index k, bool add, const F& f) {
+  const Index row_slices = std::max<Index>(1, m / kTile);
+  for (Index t = 0; t < row_slices; ++t) {
+    const Index i = t * kTile, rows = t + 1 < row_slices ? kTile : m - i;
+    for (Index p = 0; p < k; p += kTile) {
+      if (!f(rows, std::min(kTile, k - p), add || p > 0 ? 1.f : 0.f, i, p)) return false;
+    }
+  }
+  return true;
+}
+
 // A thread's buffers for the bf16 operands, grown to the largest once.
 std::uint32_t* bf16_scratch(int slot, Index words) {
   thread_local std::vector<std::uint32_t> buffers[2];
@@ -95,6 +118,9 @@ std::uint32_t* bf16_scratch(int slot, Index words) {
 
 bool bf16_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, const float* b, Index ldb,
                bool tb, Index m, Index k, Index n, bool add) {
+  // One kernel for the whole product: slicing the inner size as the fp32 path does changed the
+  // sums of libxsmm's bf16 kernels (Walker2d MDPO-Auto, --hidden 300,300 --batch-size 520) and
+  // gained nothing at hidden 1024 (BM_SacUpdateSizedBf16: 62.5 ms against 58.2).
   const Index k2 = k + (k & 1);
   const libxsmm_blasint mm = m, nn = n, kk = k2, ld_a = m, ld_b = k2, ld_c = ldc;
   const float alpha = 1, beta = add ? 1.f : 0.f;
@@ -118,45 +144,28 @@ bool bf16_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, const fl
 bool detail::fast_gemm(float* c, Index ldc, const float* a, Index lda, bool ta, const float* b,
                        Index ldb, bool tb, Index m, Index k, Index n, bool add) {
   if (m == 0 || n == 0 || k == 0) return false;
-  if (g_precision == Precision::bf16 && bf16_pays(k, n)) {
+  if (runs_in_bf16(k, n)) {
     return bf16_gemm(c, ldc, a, lda, ta, b, ldb, tb, m, k, n, add);
   }
   if (!g_fast || eigen_is_faster(ta, n)) return false;
-  // Leading dimensions as they are; a transposed A is made a dense plain one first. Products
-  // of more than kTile rows or inner size go in tiles of A, each row slice of C summed over its
-  // inner slices in order: libxsmm's kernels do no cache blocking (they stream all of A once per
-  // panel of C's columns), and a tile of A stays in L2. Standalone, libxsmm 1.17: 256 x 1024 x
-  // 1024 at 180 against 143 GFLOP/s, 1024 x 256 x 1024 at 195 against 142-153. The sums are the
-  // same bit for bit: an inner slice's kernel starts from the float C the previous one stored,
-  // and the last row slice takes the rows left over (kTile to 2 kTile - 1 rows), since a kernel
-  // for a short slice of its own (1-16 rows) accumulates those rows differently (measured).
-  constexpr Index kTile = 256;
-  const libxsmm_blasint ld_a = ta ? m : lda, ld_b = ldb, ld_c = ldc;
+  // Leading dimensions as they are; a transposed A is made a dense plain one first.
+  const libxsmm_blasint nn = n, ld_a = ta ? m : lda, ld_b = ldb, ld_c = ldc;
   const float alpha = 1;
   const int flags = tb ? LIBXSMM_GEMM_FLAG_TRANS_B : LIBXSMM_GEMM_FLAG_NONE;
-  auto tiles = [&](auto&& f) {  // f(kernel, row i, inner p) over every tile, in order
-    const Index row_slices = std::max<Index>(1, m / kTile);
-    for (Index t = 0; t < row_slices; ++t) {
-      const Index i = t * kTile;
-      const libxsmm_blasint mm = t + 1 < row_slices ? kTile : m - i, nn = n;
-      for (Index p = 0; p < k; p += kTile) {
-        const libxsmm_blasint kk = std::min(kTile, k - p);
-        const float beta = add || p > 0 ? 1.f : 0.f;  // onto C, or onto the last slice's sum
-        if (!f(libxsmm_smmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, &flags, nullptr),
-               i, p)) {
-          return false;
-        }
-      }
-    }
-    return true;
+  auto kernel = [&](Index rows, Index depth, float beta) {
+    const libxsmm_blasint mm = rows, kk = depth;
+    return libxsmm_smmdispatch(mm, nn, kk, &ld_a, &ld_b, &ld_c, &alpha, &beta, &flags, nullptr);
   };
-  // Every kernel found before any runs (libxsmm caches them): without one, nothing is done and
-  // Eigen does the product.
-  if (!tiles([](libxsmm_smmfunction f, Index, Index) { return f != nullptr; })) return false;
+  // Every kernel found before any runs: without one, nothing is done and Eigen does it.
+  if (!for_tiles(m, k, add, [&](Index r, Index d, float beta, Index, Index) {
+        return kernel(r, d, beta) != nullptr;
+      })) {
+    return false;
+  }
   const float* a_plain = ta ? untranspose_a(a, lda, m, k) : a;
   // Tile (i, p): rows i.. and columns p.. of A, rows p.. of op(B) (stored columns p.. if tb).
-  return tiles([&](libxsmm_smmfunction f, Index i, Index p) {
-    f(a_plain + i + p * ld_a, b + (tb ? p * ldb : p), c + i);
+  return for_tiles(m, k, add, [&](Index r, Index d, float beta, Index i, Index p) {
+    kernel(r, d, beta)(a_plain + i + p * ld_a, b + (tb ? p * ldb : p), c + i);
     return true;
   });
 }
@@ -166,5 +175,15 @@ bool detail::fast_gemm(float*, Index, const float*, Index, bool, const float*, I
   return false;
 }
 #endif
+
+bool detail::runs_in_bf16(Index k, Index n) {
+#ifdef MDPO_HAVE_LIBXSMM
+  return g_precision == Precision::bf16 && bf16_pays(k, n);
+#else
+  (void)k;
+  (void)n;
+  return false;
+#endif
+}
 
 }  // namespace mdpo::ad

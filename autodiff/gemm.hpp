@@ -31,6 +31,10 @@ bool fast_gemm();
 
 namespace detail {
 
+// Whether a product of inner size k and n columns takes bf16 inputs (precision() is bf16 and
+// the product is large enough to gain from it).
+bool runs_in_bf16(Index k, Index n);
+
 // C (m x n, column-major, leading dimension ldc) = or += op(A) op(B), op(A) m x k. ta: A is stored
 // column-major k x m (op(A) = Aᵀ), else m x k; tb likewise for B. Returns false, having done
 // nothing, where Eigen is the faster choice or no kernel exists: the caller then uses Eigen.

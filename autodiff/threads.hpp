@@ -3,7 +3,8 @@
 // single-threaded product (libxsmm's or Eigen's, gemm.hpp). (Eigen's own parallel GEMM shares
 // packed blocks between the threads and spins on them: measured here at 1.27x on 2 cores for 256^3,
 // against 1.89x for the column split.) Results are the same for the same n, run after run; a block
-// has the same arithmetic as the whole product, so they match the single-threaded ones too.
+// has the same arithmetic as the whole product, so they match the single-threaded ones too (a
+// bf16 product runs whole: libxsmm's bf16 kernels do not keep that, threads.cpp).
 #pragma once
 
 #include <type_traits>

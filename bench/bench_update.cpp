@@ -89,6 +89,16 @@ void run_bf16(benchmark::State& state, bool sac) {
   mdpo::ad::set_precision(mdpo::ad::Precision::fp32);
 }
 void BM_SacUpdateBf16(benchmark::State& state) { run_bf16(state, true); }
+// The sized updates in bf16 (same args as BM_SacUpdateSized).
+void BM_SacUpdateSizedBf16(benchmark::State& state) {
+  if (!mdpo::ad::bf16_supported()) {
+    state.SkipWithError("no bf16 on this CPU");
+    return;
+  }
+  mdpo::ad::set_precision(mdpo::ad::Precision::bf16);
+  BM_SacUpdateSized(state);
+  mdpo::ad::set_precision(mdpo::ad::Precision::fp32);
+}
 void BM_MdpoAutoUpdateBf16(benchmark::State& state) { run_bf16(state, false); }
 
 // The products of one SAC update (SB3 order), as (rows, depth, cols) of C = A B, each in the
@@ -274,6 +284,14 @@ BENCHMARK(BM_SacUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateSized)
+    ->Args({17, 6, 64, 256})
+    ->Args({17, 6, 256, 256})
+    ->Args({17, 6, 1024, 256})
+    ->Args({17, 6, 256, 64})
+    ->Args({17, 6, 256, 1024})
+    ->Args({376, 17, 256, 256})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacUpdateSizedBf16)
     ->Args({17, 6, 64, 256})
     ->Args({17, 6, 256, 256})
     ->Args({17, 6, 1024, 256})

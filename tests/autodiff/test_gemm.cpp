@@ -144,11 +144,20 @@ TEST_CASE("product in bf16: inputs rounded to bfloat16, accumulated in float") {
   // Odd k (23, 17) takes the zero-padded path; transposes, accumulation and a column split too;
   // the last four have fewer than 16 columns or inner size, and stay fp32.
   const std::vector<Case> cases = {
-      {256, 23, 256, false, false, false}, {256, 256, 256, false, false, true},
-      {17, 256, 256, true, false, true},   {256, 256, 23, false, true, true},
-      {64, 33, 96, true, true, false},     {256, 17, 300, false, false, true},
-      {256, 256, 1, false, false, false},  {256, 256, 6, true, false, true},
-      {256, 6, 256, false, true, false},   {7, 5, 3, false, false, true}};
+      {256, 23, 256, false, false, false},
+      {256, 256, 256, false, false, true},
+      {17, 256, 256, true, false, true},
+      {256, 256, 23, false, true, true},
+      {64, 33, 96, true, true, false},
+      {256, 17, 300, false, false, true},
+      {256, 256, 1, false, false, false},
+      {256, 256, 6, true, false, true},
+      {256, 6, 256, false, true, false},
+      {7, 5, 3, false, false, true},
+      // Larger than the engine's tiles (256): rows, an odd inner size, both; on 2 threads too.
+      {300, 520, 40, false, false, true},
+      {520, 301, 64, true, false, false},
+      {64, 1024, 48, false, true, true}};
   for (const Case& c : cases) {
     INFO(c.m, "x", c.k, "x", c.n, c.ta ? " At" : "", c.tb ? " Bt" : "", c.add ? " +=" : "");
     const Operands o(c);
