@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -277,28 +278,26 @@ const int shapes_registered = register_shapes();
 void BM_MdpoAutoGemmRoofline(benchmark::State& state) { run_gemms(state, mdpo_update_gemms()); }
 
 // The argument is the thread count.
+// The sizes of bench/scaling: obs, action, hidden, batch.
+void sized_args(benchmark::internal::Benchmark* b) {
+  for (const auto& a : std::vector<std::vector<std::int64_t>>{{17, 6, 64, 256},
+                                                              {17, 6, 256, 256},
+                                                              {17, 6, 1024, 256},
+                                                              {17, 6, 256, 64},
+                                                              {17, 6, 256, 1024},
+                                                              {376, 17, 256, 256}}) {
+    b->Args(a);
+  }
+}
+
 BENCHMARK(BM_SacGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacGemmRooflineBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacGemmRooflineEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SacUpdateSized)
-    ->Args({17, 6, 64, 256})
-    ->Args({17, 6, 256, 256})
-    ->Args({17, 6, 1024, 256})
-    ->Args({17, 6, 256, 64})
-    ->Args({17, 6, 256, 1024})
-    ->Args({376, 17, 256, 256})
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SacUpdateSizedBf16)
-    ->Args({17, 6, 64, 256})
-    ->Args({17, 6, 256, 256})
-    ->Args({17, 6, 1024, 256})
-    ->Args({17, 6, 256, 64})
-    ->Args({17, 6, 256, 1024})
-    ->Args({376, 17, 256, 256})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacUpdateSized)->Apply(sized_args)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacUpdateSizedBf16)->Apply(sized_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateSizedEigen)
     ->Args({17, 6, 1024, 256})
     ->Args({17, 6, 256, 1024})
