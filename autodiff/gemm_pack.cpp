@@ -4,17 +4,24 @@
 
 #include <immintrin.h>
 
+#ifdef MDPO_HAVE_LIBXSMM
+#include <libxsmm.h>
+#endif
+
 namespace mdpo::ad::detail {
 
 namespace {
 
-// ---- The plain loops, for a CPU without AVX-512 (BF16): the same bits, one at a time. ----
+// ---- The plain loops, for a CPU without AVX-512 (BF16): the same bits, one at a time (the
+// transpose's only without libxsmm, whose own one is faster). ----
 
+#ifndef MDPO_HAVE_LIBXSMM
 void transpose_loop(float* out, Index ldo, const float* in, Index ldi, Index rows, Index cols) {
   for (Index j = 0; j < cols; ++j) {
     for (Index i = 0; i < rows; ++i) out[i * ldo + j] = in[j * ldi + i];
   }
 }
+#endif
 
 // Element (r, c) of op(X), X stored column-major (leading dimension ld) and transposed if t.
 inline float at(const float* x, Index ld, bool t, Index r, Index c) {
@@ -205,7 +212,12 @@ MDPO_BF16 void words_along(std::uint32_t* out, Index ldp, bool transposed, const
 
 void transpose(float* out, Index ldo, const float* in, Index ldi, Index rows, Index cols) {
   if (has_avx512()) return transpose_tiles(out, ldo, in, ldi, rows, cols);
+#ifdef MDPO_HAVE_LIBXSMM
+  // Without AVX-512, libxsmm's own transpose, as before the tiles (faster than the plain loop).
+  libxsmm_otrans(out, in, sizeof(float), rows, cols, ldi, ldo);
+#else
   transpose_loop(out, ldo, in, ldi, rows, cols);
+#endif
 }
 
 void bf16_vnni(std::uint32_t* out, const float* a, Index lda, bool ta, Index m, Index k) {
