@@ -25,6 +25,7 @@ struct AgentConfig {
   double old_term_scale = 1.0;     // factor on the old-policy term (q; 2 in the released preset)
   int old_policy_interval = 1000;  // m: gradient steps between refreshes of pi_k
   double policy_reg = 1e-3;
+  LogType log_type = LogType::kQLog;  // l_q's floor (plain log in the released preset)
 };
 
 std::unique_ptr<Agent> make_sac(const AgentConfig& config, std::uint64_t seed);

@@ -53,6 +53,7 @@ constexpr Named<LogStdBound> kLogStdBounds[] = {{LogStdBound::kClamp, "clamp"},
 constexpr Named<bool> kBools[] = {{true, "true"}, {false, "false"}};
 constexpr Named<CoefLossForm> kCoefLosses[] = {{CoefLossForm::kLog, "log"},
                                                {CoefLossForm::kDirect, "direct"}};
+constexpr Named<LogType> kLogTypes[] = {{LogType::kQLog, "q-log"}, {LogType::kLog, "log"}};
 
 template <class E, std::size_t N>
 const char* name_in(const Named<E> (&names)[N], E e) {
@@ -157,6 +158,11 @@ const std::vector<Flag>& flags() {
       MDPO_NUM(bregman_step, "bregman-step", "Bregman step size c = 1/t_k"),
       MDPO_INT(old_policy_interval, "old-policy-interval",
                "m: gradient steps between copies of pi into pi_k"),
+      MDPO_ENUM(log_type, "log-type",
+                "MDPO's log-densities in l_q: q-log (the released MDPO code's: each action "
+                "dimension's density floored at 1e-6, at every q) or log (plain, no floor: q = 1 "
+                "only; the released MDPO-Auto code's, set by its preset)",
+                kLogTypes),
       MDPO_NUM(policy_reg, "policy-reg",
                "MDPO's weight of the regularizer mean(mu^2) + mean(log_std^2) in the policy loss "
                "(the released code's 1e-3; 0: none)"),

@@ -70,6 +70,7 @@ struct TrainConfig {
   std::vector<Index> hidden = {256, 256};
   LogStdBound log_std_bound = LogStdBound::kClamp;
   CoefLossForm coef_loss = CoefLossForm::kLog;
+  LogType log_type = LogType::kQLog;  // MDPO's l_q: floored q-log (its code) or plain log
   // Set by presets (no flag): the released code's behaviour.
   bool deterministic_exploration = false;
   bool timeout_terminal = false;

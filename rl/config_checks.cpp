@@ -57,14 +57,16 @@ std::vector<std::string> warnings(const TrainConfig& c) {
     w.push_back("--log-freq is above --total-timesteps: progress.csv stays empty");
   if (c.checkpoint_freq > c.total_timesteps)
     w.push_back("--checkpoint-freq is above --total-timesteps: the only checkpoint is the last");
-  // The policy loss c l(a~; theta) + q (lambda - c) l(a~; theta_k) has no minimum once lambda > c
-  // and pi_k is held (m > 1): it then rewards actions ever further in pi_k's tails.
+  // Once lambda > c, with pi_k held (m > 1), the policy loss c l(a~; theta) + q (lambda - c)
+  // l(a~; theta_k) rewards actions in pi_k's tails: without bound for the plain log, up to the
+  // floor (density 1e-6 per dimension) for the q-log.
   if (c.algo != Algo::kSac && c.old_policy_interval > 1) {
     const double lambda0 = initial_coef(c);
     if (lambda0 > c.bregman_step)
       w.push_back("--lambda " + fmt(lambda0) + " is above --bregman-step " + fmt(c.bregman_step) +
-                  ": with pi_k held for m > 1 steps the policy loss has no minimum (measured: "
-                  "mdpo-auto, lambda 1.0, c 0.4 on InvertedPendulum-v4 diverged within 4k steps)");
+                  ": with pi_k held for m > 1 steps the policy loss rewards actions in pi_k's "
+                  "tails (measured, --log-type log: mdpo-auto, lambda 1.0, c 0.4 on "
+                  "InvertedPendulum-v4 diverged within 4k steps)");
   }
   return w;
 }
@@ -132,12 +134,15 @@ void finalize(TrainConfig& c) {
   require(sac || c.alpha == defaults.alpha, "--alpha: is SAC's coefficient; MDPO's is --lambda");
   require(sac || c.bregman == Bregman::kTsallis || c.tsallis_q == defaults.tsallis_q,
           "--tsallis-q: needs --bregman tsallis (kl is q = 1)");
-  require(!sac || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
-                   c.bregman_step == defaults.bregman_step &&
-                   c.old_policy_interval == defaults.old_policy_interval &&
-                   c.policy_reg == defaults.policy_reg),
-          "--bregman, --tsallis-q, --bregman-step, --old-policy-interval, --policy-reg: MDPO's "
-          "settings, not SAC's");
+  require(
+      !sac || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
+               c.bregman_step == defaults.bregman_step &&
+               c.old_policy_interval == defaults.old_policy_interval &&
+               c.policy_reg == defaults.policy_reg && c.log_type == defaults.log_type),
+      "--bregman, --tsallis-q, --bregman-step, --old-policy-interval, --policy-reg, --log-type: "
+      "MDPO's settings, not SAC's");
+  require(c.log_type == LogType::kQLog || c.bregman == Bregman::kKl,
+          "--log-type log: is the plain log-density, for --bregman kl only (tsallis needs q-log)");
   require(c.policy_reg >= 0, "--policy-reg: must not be negative");
   if (!sac) {
     if (!c.lambda_) c.lambda_ = default_lambda(c.algo);
@@ -157,9 +162,11 @@ void finalize(TrainConfig& c) {
                 "old-policy-interval", "1");
     preset_sets(c.bregman_step == 0.4, "bregman-step", "0.4");
     preset_sets(c.bregman == Bregman::kKl && c.tsallis_q == defaults.tsallis_q, "bregman", "kl");
-    c.old_policy_interval = 1;           // --sgd_steps=1: pi_k is re-copied after every step
-    c.bregman_step = 0.4;                // --klcoeff=0.4
-    c.bregman = Bregman::kKl;            // log_type = "log": Shannon log-probabilities...
+    preset_sets(c.log_type == defaults.log_type || c.log_type == LogType::kLog, "log-type", "log");
+    c.old_policy_interval = 1;  // --sgd_steps=1: pi_k is re-copied after every step
+    c.bregman_step = 0.4;       // --klcoeff=0.4
+    c.bregman = Bregman::kKl;   // log_type = "log": Shannon log-probabilities, no floor...
+    c.log_type = LogType::kLog;
     c.old_term_scale = 2.0;              // ...with --tsallis_coeff=2.0 on the old-policy term only
     c.deterministic_exploration = true;  // policy_tf.step(obs, deterministic=True)
     c.timeout_terminal = true;           // plain SB2 buffer: done = terminal
@@ -182,6 +189,7 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   a.coef_loss_form = c.coef_loss;
   a.bregman_step = c.bregman_step;
   a.policy_reg = c.policy_reg;
+  a.log_type = c.log_type;
   a.tsallis_q = q_log_q(c);
   a.old_term_scale = old_term_scale(c);
   a.old_policy_interval = static_cast<int>(c.old_policy_interval);

@@ -57,7 +57,9 @@ void apply_config_json(const std::string& text, const std::string& origin, Train
   } catch (const nlohmann::json::exception& e) {
     throw UsageError(origin + ": not valid JSON (" + e.what() + ")");
   }
+  bool run_file = false;
   if (j.is_object() && j.contains("settings") && j["settings"].is_object()) {  // a run's
+    run_file = true;
     if (j.contains("resume_changes") && j["resume_changes"].is_array()) {
       c.resume_changes.clear();
       for (const auto& x : j["resume_changes"]) {
@@ -92,6 +94,11 @@ void apply_config_json(const std::string& text, const std::string& origin, Train
     } catch (const UsageError& e) {
       throw UsageError(origin + ": " + e.what());
     }
+  }
+  // A run written before --log-type existed took the plain log at q = 1 (and the q-log, floored,
+  // at q != 1): resumed, it goes on as it began.
+  if (run_file && !j.contains("log-type") && c.algo != Algo::kSac) {
+    c.log_type = q_log_q(c) == 1.0 ? LogType::kLog : LogType::kQLog;
   }
 }
 

@@ -86,15 +86,19 @@ Var<T> entropy_coef_loss(Tape<T>& t, ad::Param<T>& log_coef, Var<T> log_prob, T 
 }
 
 template <class T>
-Var<T> q_log(Var<T> log_prob_dims, T tsallis_q) {
+Var<T> q_log(Var<T> log_prob_dims, T tsallis_q, LogType type) {
   if (!(tsallis_q >= T(1) && tsallis_q <= T(2))) {
     throw std::invalid_argument("q_log: tsallis_q must be in [1, 2], got " +
                                 std::to_string(static_cast<double>(tsallis_q)));
   }
-  if (tsallis_q == T(1)) return ad::row_sum(log_prob_dims);  // ln_1 = log
-  const T k = tsallis_q - T(1);
+  if (type == LogType::kLog) {
+    if (tsallis_q != T(1)) throw std::invalid_argument("q_log: the plain log needs tsallis_q 1");
+    return ad::row_sum(log_prob_dims);
+  }
   const T floor = T(std::log(1e-6));  // the released code's max(x, 1e-6), in log space
   Var<T> l = ad::clamp(log_prob_dims, floor, std::numeric_limits<T>::infinity());
+  if (tsallis_q == T(1)) return ad::row_sum(l);  // ln_1 = log
+  const T k = tsallis_q - T(1);
   // ln_q(x) = (x^(q-1) - 1) / (q - 1) with x = exp(l): per dimension, summed.
   return ad::row_sum((ad::exp(l * k) - T(1)) / k);
 }
@@ -103,8 +107,9 @@ template <class T>
 Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& s, const PolicyDist<T>& old,
                         nn::MLP<T>& q1, const MdpoCoefficients<T>& k) {
   const T c = k.bregman_step;
-  Var<T> lq = q_log(s.log_prob_dims, k.tsallis_q);                       // l_q(a~|s; theta)
-  Var<T> lq_old = q_log(squashed_log_prob_dims(s.u, old), k.tsallis_q);  // l_q(a~|s; theta_k)
+  Var<T> lq = q_log(s.log_prob_dims, k.tsallis_q, k.log_type);  // l_q(a~|s; theta)
+  Var<T> lq_old =
+      q_log(squashed_log_prob_dims(s.u, old), k.tsallis_q, k.log_type);  // l_q(a~|s; theta_k)
   Var<T> q = q_value(t, q1, obs, s.action, Grad::kFrozen);
   // MDPO off-policy soft policy loss:
   //   E[c l_q(theta) + q (lambda - c) l_q(theta_k) - Q1(s, a~)]
@@ -117,7 +122,7 @@ Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& s, const 
 
 template <class T>
 Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>& s,
-                        MdpoCritics<T> c, T lambda_, T tsallis_q, T gamma) {
+                        MdpoCritics<T> c, const MdpoCoefficients<T>& k, T gamma) {
   check_batch(batch);
   Var<T> obs = t.input(batch.obs), act = t.input(batch.actions);
   // [V(s) V_target(s')] as one pair graph (V trained, V_target frozen).
@@ -132,7 +137,7 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   nn::MLP<T>& tq1 = c.v_target_q1 ? *c.v_target_q1 : c.q1;
   nn::MLP<T>& tq2 = c.v_target_q2 ? *c.v_target_q2 : c.q2;
   Var<T> min_q = min_pair(q_values(t, tq1, tq2, obs, a, Grad::kFrozen));
-  Var<T> y_v = min_q - lambda_ * stop_gradient(q_log(s.log_prob_dims, tsallis_q));
+  Var<T> y_v = min_q - k.lambda_ * stop_gradient(q_log(s.log_prob_dims, k.tsallis_q, k.log_type));
   return half_mse(q_values(t, c.q1, c.q2, obs, act), y_q) +
          half_mse(ad::slice_cols(v_pair, 0, 1), y_v);
 }
@@ -145,11 +150,11 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   template Var<T> sac_actor_loss(Tape<T>&, Var<T>, const PolicySample<T>&, nn::MLP<T>&,            \
                                  nn::MLP<T>&, T);                                                  \
   template Var<T> entropy_coef_loss(Tape<T>&, ad::Param<T>&, Var<T>, T, CoefLossForm);             \
-  template Var<T> q_log(Var<T>, T);                                                                \
+  template Var<T> q_log(Var<T>, T, LogType);                                                       \
   template Var<T> mdpo_policy_loss(Tape<T>&, Var<T>, const PolicySample<T>&, const PolicyDist<T>&, \
                                    nn::MLP<T>&, const MdpoCoefficients<T>&);                       \
   template Var<T> mdpo_critic_loss(Tape<T>&, const Batch<T>&, const PolicySample<T>&,              \
-                                   MdpoCritics<T>, T, T, T);
+                                   MdpoCritics<T>, const MdpoCoefficients<T>&, T);
 MDPO_INSTANTIATE(float)
 MDPO_INSTANTIATE(double)
 

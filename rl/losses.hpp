@@ -58,12 +58,26 @@ Var<T> entropy_coef_loss(Tape<T>& t, ad::Param<T>& log_coef, Var<T> log_prob, T 
 
 // ---- MDPO ----
 
+// How MDPO's l_q reads the per-dimension log-densities l_i. The released MDPO code builds every
+// l_q, at any q, as a q-logarithm of max(exp(l_i), 1e-6): a dimension's density is floored at
+// 1e-6 and has no gradient below it. That bounds the old-policy term q (lambda - c) l_q(a~|s;
+// theta_k), which otherwise grows as ((u - mu_k) / sigma_k)^2: measured in the paper sweep's
+// MDPO-Auto (m = 1000) runs, where sigma_k fell to e^-10 in one dimension, 1e6-1e14 policy
+// losses whose gradients filled Adam's second moments, and once lambda > c a loss with no
+// minimum (issue 12). The released MDPO-Auto code switched to plain log-probabilities, harmless
+// there because its m = 1 keeps pi_k = pi.
+enum class LogType {
+  kQLog,  // the q-logarithm of each dimension's density floored at 1e-6 (MDPO's code; default)
+  kLog,   // the plain log-density, no floor: q = 1 only (MDPO-Auto's code, log_type = "log")
+};
+
 // The q-logarithm of the density, per action dimension, summed: B x 1.
-//   q = 1:  sum_i l_i (the plain log-density)
-//   q != 1: sum_i (exp((q - 1) max(l_i, log 1e-6)) - 1) / (q - 1)
+//   kQLog, q = 1:  sum_i max(l_i, log 1e-6)
+//   kQLog, q != 1: sum_i (exp((q - 1) max(l_i, log 1e-6)) - 1) / (q - 1)
+//   kLog (q = 1):  sum_i l_i
 // with l_i the per-dimension log-densities (B x A), computed in log space.
 template <class T>
-Var<T> q_log(Var<T> log_prob_dims, T tsallis_q);
+Var<T> q_log(Var<T> log_prob_dims, T tsallis_q, LogType type = LogType::kQLog);
 
 template <class T>
 struct MdpoCoefficients {
@@ -72,6 +86,7 @@ struct MdpoCoefficients {
   T tsallis_q = T(1);       // q of the q-logarithm (1: KL / Shannon)
   T old_term_scale = T(1);  // the factor q on the old-policy term (= tsallis_q, except presets)
   T policy_reg = T(1e-3);   // weight of mean(mu^2) and of mean(log_std^2)
+  LogType log_type = LogType::kQLog;
 };
 
 // J_pi = mean[c l_q(a~|s; theta) + q (lambda - c) l_q(a~|s; theta_k) - Q1(s, a~)]
@@ -97,8 +112,9 @@ struct MdpoCritics {
 // J_Q1 + J_Q2 + J_V, trained by one optimizer:
 //   J_Qj = 0.5 mean(Qj(s, a) - stopgrad[r + gamma (1 - d) V_target(s')])^2
 //   J_V  = 0.5 mean(V(s) - stopgrad[min(Q1, Q2)(s, a~) - lambda l_q(a~|s; theta)])^2
+// with lambda, q and the log type from k.
 template <class T>
 Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>& sample,
-                        MdpoCritics<T> critics, T lambda_, T tsallis_q, T gamma);
+                        MdpoCritics<T> critics, const MdpoCoefficients<T>& k, T gamma);
 
 }  // namespace mdpo::rl

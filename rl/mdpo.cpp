@@ -37,6 +37,7 @@ class Mdpo final : public Agent {
     k_.tsallis_q = static_cast<float>(c.tsallis_q);
     k_.old_term_scale = static_cast<float>(c.old_term_scale);
     k_.policy_reg = static_cast<float>(c.policy_reg);
+    k_.log_type = c.log_type;
   }
 
   const char* coef_name() const override { return "lambda"; }
@@ -57,8 +58,8 @@ class Mdpo final : public Agent {
     PolicySample<float> s = policy_.sample_beside(t, obs, t.input(eps), old_policy_, old);  // 1.
     k_.lambda_ = lambda;                                                                    // 2.
     Var<float> policy_loss = mdpo_policy_loss(t, obs, s, old, q1_, k_);
-    Var<float> value_loss = mdpo_critic_loss(t, b, s, {q1_, q2_, v_, v_target_}, lambda,
-                                             k_.tsallis_q, static_cast<float>(c_.gamma));
+    Var<float> value_loss =
+        mdpo_critic_loss(t, b, s, {q1_, q2_, v_, v_target_}, k_, static_cast<float>(c_.gamma));
     actor_opt_.zero_grad();  // 3.
     t.backward(policy_loss);
     actor_opt_.step();

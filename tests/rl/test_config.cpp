@@ -48,6 +48,7 @@ TEST_CASE("config: no flags train MDPO-Auto on Walker2d-v4 with seed 0 and the p
   CHECK(a.tsallis_q == 1.0);
   CHECK(a.old_policy_interval == 1000);
   CHECK(a.hidden == std::vector<Index>{256, 256});
+  CHECK(a.log_type == LogType::kQLog);
   CHECK_FALSE(c.deterministic_exploration);
 }
 
@@ -78,8 +79,36 @@ TEST_CASE("config: the released-code preset") {
   CHECK(a.coef_init == 1.0);
   CHECK(c.deterministic_exploration);
   CHECK(c.timeout_terminal);
+  CHECK(a.log_type == LogType::kLog);
   CHECK(error_of({"--algo", "sac", "--preset", "mdpo-auto-released"}) ==
         "--preset mdpo-auto-released: needs --algo mdpo-auto");
+}
+
+TEST_CASE("config: --log-type, and the runs written before it resume as they began") {
+  CHECK(agent_config(parse({"--log-type", "log"}), 17, 6).log_type == LogType::kLog);
+  CHECK(error_of({"--algo", "mdpo", "--bregman", "tsallis", "--log-type", "log"}) ==
+        "--log-type log: is the plain log-density, for --bregman kl only (tsallis needs q-log)");
+  CHECK(error_of({"--algo", "sac", "--log-type", "log"}).find("MDPO's settings") !=
+        std::string::npos);
+  CHECK(error_of({"--log-type", "ln"}) == "--log-type: expected one of q-log, log, got 'ln'");
+  // A run's config.json from before the flag: plain log at q = 1, the q-log otherwise.
+  for (const auto& [bregman, want] :
+       {std::pair{"kl", LogType::kLog}, {"tsallis", LogType::kQLog}}) {
+    TrainConfig c;
+    apply_config_json(
+        std::string(R"({"settings": {"algo": "mdpo", "lambda": "0.2", "bregman": ")") + bregman +
+            R"("}})",
+        "old run", c);
+    finalize(c);
+    CHECK(c.log_type == want);
+  }
+  TrainConfig c;  // a config file (not a run's) without the key takes the default
+  apply_config_json(R"({"algo": "mdpo", "lambda": "0.2"})", "file", c);
+  CHECK(c.log_type == LogType::kQLog);
+  // config.json written now keeps the setting, and reads back to it.
+  TrainConfig back;
+  apply_config_json(config_json(parse({"--log-type", "log"})), "run", back);
+  CHECK(back.log_type == LogType::kLog);
 }
 
 TEST_CASE("config: every bad flag or value is one clear line") {

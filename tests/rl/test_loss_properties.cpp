@@ -25,6 +25,53 @@ TEST_CASE("q_log: equals log pi at q = 1 and tends to it as q -> 1") {
   CHECK(prev < 1e-3);
   // q = 2: ln_2(x) = x - 1 per dimension.
   CHECK(q_log(lv, 2.0).value().isApprox((l.array().exp() - 1).matrix().rowwise().sum()));
+  CHECK(q_log(lv, 1.0, LogType::kLog).value() == plain);
+}
+
+TEST_CASE("q_log: the q-log floors each dimension at log 1e-6, the plain log does not") {
+  Tape<double> t;
+  M l(2, 3);
+  l << -1, -40, 0.5, -1e6, -2, -13;
+  const double floor = std::log(1e-6);
+  M want(2, 1);
+  want << -1 + floor + 0.5, floor - 2 - 13;
+  CHECK(q_log(t.input(l), 1.0).value().isApprox(want, 1e-15));
+  CHECK(q_log(t.input(l), 1.0, LogType::kLog).value() == l.rowwise().sum());
+  const M ln2 = q_log(t.input(l), 2.0).value();  // ln_2(1e-6) = 1e-6 - 1
+  CHECK(ln2(1) == doctest::Approx(1e-6 - 1 + std::exp(-2.0) - 1 + std::exp(-13.0) - 1));
+}
+
+// The old-policy term (lambda - c) l(a~; theta_k) when pi_k's mean moves away from the sample:
+// it grows as ((u - mu_k) / sigma_k)^2 with the plain log, so that lambda < c gives losses
+// without bound (measured in the paper sweep: 1e6-1e14) and lambda > c a loss without minimum;
+// the q-log's floor bounds both.
+TEST_CASE("MDPO policy loss: the q-log bounds the old-policy term, the plain log does not") {
+  Fixture f;
+  for (double lambda : {0.1, 0.8}) {  // below and above c = 0.4
+    for (LogType type : {LogType::kQLog, LogType::kLog}) {
+      MdpoCoefficients<double> k;
+      k.lambda_ = lambda;
+      k.log_type = type;
+      std::vector<double> losses;
+      for (double shift : {0.0, 1e2, 1e4}) {
+        Tape<double> t;
+        V obs = t.input(f.batch.obs);
+        PolicyDist<double> old = f.policy.dist(t, obs, Grad::kFrozen);
+        old.mu = old.mu + shift;  // pi_k moved by shift (sigma_k is near 1 here)
+        losses.push_back(mdpo_policy_loss<double>(t, obs, f.sample(t), old, f.q1, k).item());
+      }
+      INFO("lambda " << lambda << (type == LogType::kLog ? " log" : " q-log") << ": " << losses[0]
+                     << " " << losses[1] << " " << losses[2]);
+      const double bound = 0.4 * kAct * -std::log(1e-6);  // |lambda - c| kAct |log 1e-6| < this
+      if (type == LogType::kQLog) {
+        CHECK(std::abs(losses[2] - losses[0]) < 2 * bound);
+        CHECK(losses[2] == doctest::Approx(losses[1]).epsilon(1e-12));  // beyond the floor
+      } else {
+        CHECK(std::abs(losses[2] - losses[0]) > 1e6);
+        CHECK((losses[2] > losses[1]) == (lambda < 0.4));  // up for lambda < c, down above
+      }
+    }
+  }
 }
 
 // The actor gradient of the Bregman (KL) term alone: MDPO's policy loss with lambda = 0, no
@@ -160,9 +207,10 @@ TEST_CASE("MDPO critic loss: the Q target bootstraps through V_target unless ter
   const double gamma = 0.9, lambda = 0.2;
   Tape<double> t;
   PolicySample<double> s = f.sample(t);
+  MdpoCoefficients<double> k;
+  k.lambda_ = lambda;
   const double loss =
-      mdpo_critic_loss<double>(t, f.batch, s, {f.q1, f.q2, f.v, f.v_target}, lambda, 1.0, gamma)
-          .item();
+      mdpo_critic_loss<double>(t, f.batch, s, {f.q1, f.q2, f.v, f.v_target}, k, gamma).item();
   V obs = t.input(f.batch.obs), act = t.input(f.batch.actions);
   const M y = f.batch.rewards + gamma * f.v_target(t, t.input(f.batch.next_obs)).value();
   const M a = s.action.value();

@@ -45,12 +45,25 @@ TEST_CASE("entropy coefficient loss (alpha, lambda): gradient in log c, both for
   }
 }
 
-TEST_CASE("q_log: gradients in its input for q in {1, 1.5, 2}") {
+TEST_CASE("q_log: gradients in its input for q in {1, 1.5, 2}, floored or plain") {
   for (double q : {1.0, 1.5, 2.0}) {
     // Per-dimension log-densities between -5 and 2, away from the floor log 1e-6.
     ad::GradCheckResult r = ad::check_gradients(
         "q_log", [q](Tape<double>&, const std::vector<V>& v) { return q_log(v[0], q); },
         {ad::random_matrix(6, 3, 9, -5, 2)});
+    INFO(r.report());
+    CHECK(r.passed);
+  }
+  // The plain log, and the floored one across the floor: entries from -30 to 2, none within
+  // the differences' step of log 1e-6 = -13.8 (the clamp's kink).
+  M l = ad::random_matrix(6, 3, 10, -30, 2);
+  for (Index e = 0; e < l.size(); ++e) {
+    if (std::abs(l(e) - std::log(1e-6)) < 0.1) l(e) -= 1;
+  }
+  for (LogType type : {LogType::kQLog, LogType::kLog}) {
+    ad::GradCheckResult r = ad::check_gradients(
+        "q_log", [type](Tape<double>&, const std::vector<V>& v) { return q_log(v[0], 1.0, type); },
+        {l});
     INFO(r.report());
     CHECK(r.passed);
   }
@@ -81,10 +94,12 @@ TEST_CASE("MDPO critic loss: gradients in Q1, Q2 and V, none into V_target or th
   for (double q : {1.0, 2.0}) {
     Fixture f;
     Net q1_const = f.q1, q2_const = f.q2;  // the V target's critics, held fixed
+    MdpoCoefficients<double> k;
+    k.lambda_ = 0.2;
+    k.tsallis_q = q;
     auto loss = [&](Tape<double>& t) {
       return mdpo_critic_loss<double>(t, f.batch, f.sample(t),
-                                      {f.q1, f.q2, f.v, f.v_target, &q1_const, &q2_const}, 0.2, q,
-                                      0.99);
+                                      {f.q1, f.q2, f.v, f.v_target, &q1_const, &q2_const}, k, 0.99);
     };
     expect_gradients("mdpo critic / q1", loss, f.q1.parameters());
     expect_gradients("mdpo critic / q2", loss, f.q2.parameters());
@@ -118,6 +133,8 @@ TEST_CASE("losses: a bad batch or coefficient is an error") {
       std::invalid_argument);
   CHECK_THROWS_WITH_AS(q_log(t.input(M::Zero(2, 2)), 2.5),
                        "q_log: tsallis_q must be in [1, 2], got 2.500000", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(q_log(t.input(M::Zero(2, 2)), 2.0, LogType::kLog),
+                       "q_log: the plain log needs tsallis_q 1", std::invalid_argument);
   ad::Param<double> wide("c", 1, 2);
   CHECK_THROWS_AS(entropy_coef_loss<double>(t, wide, t.input(M::Zero(2, 1)), -2.0),
                   std::invalid_argument);
