@@ -12,7 +12,10 @@
 #
 # EXPERIMENT=bf16 runs examples/sweeps/bf16.json the same way instead (issue 13's learning check:
 # 300k steps, so its first stage is all of it), in $HOME/mdpo-bf16, results in
-# examples/results/bf16/; each experiment pins its own binary.
+# examples/results/bf16/; each experiment pins its own binary. EXPERIMENT=paper-auto runs
+# examples/sweeps/paper-auto.json: the paper's MDPO-Auto runs again with the floored q-log (the
+# project machine's first paper sweep, pinned before --log-type, ran them with the plain log);
+# its results go into examples/results/paper/ beside the paper sweep's (aggregate, below).
 #
 # Everything lives in one fixed folder outside the checkout, PAPER_DIR (default
 # $HOME/mdpo-$EXPERIMENT), so the next session on the machine resumes it: src/ (this commit's
@@ -21,8 +24,8 @@
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 name=${EXPERIMENT:-paper}
-if [[ $name != paper && $name != bf16 ]]; then
-  echo "run_paper.sh: EXPERIMENT must be paper or bf16, got '$name'" >&2
+if [[ $name != paper && $name != bf16 && $name != paper-auto ]]; then
+  echo "run_paper.sh: EXPERIMENT must be paper, bf16 or paper-auto, got '$name'" >&2
   exit 2
 fi
 P=${PAPER_DIR:-$HOME/mdpo-$name}
@@ -40,6 +43,20 @@ pin() {
     -DMDPO_GIT_COMMIT="$commit" > "$P/build.log"
   cmake --build "$P/build" -j"$(nproc)" --target mdpo >> "$P/build.log"
   echo "run_paper.sh: pinned $P/build/rl/mdpo at commit $commit"
+}
+
+# copy_runs DIR OUT [FROM TO]: each run's small outputs (never a checkpoint) from DIR/sweep/runs
+# into OUT, a run named FROM* renamed TO*.
+copy_runs() {
+  local run base
+  for run in "$1"/sweep/runs/*/; do
+    base=$(basename "$run")
+    [[ $# -eq 4 && $base == "$3"* ]] && base=$4${base#"$3"}
+    mkdir -p "$2/$base"
+    for f in config.json progress.csv eval.csv; do
+      if [[ -f $run/$f ]]; then cp "$run/$f" "$2/$base/"; fi
+    done
+  done
 }
 
 running() { [[ -f $P/pgid ]] && kill -0 -- "-$(cat "$P/pgid")" 2> /dev/null; }
@@ -76,20 +93,23 @@ case ${1:-} in
   continue) running && kill -CONT -- "-$(cat "$P/pgid")" ;;
   status) MDPO=$P/build/rl/mdpo "$P/src/scripts/sweep" status "$P/src/$sweep_file" --dir "$P/sweep" ;;
   aggregate)
-    out=$repo/examples/results/$name
-    mkdir -p "$out/runs"
-    for run in "$P"/sweep/runs/*/; do  # the small outputs only: never a checkpoint
-      mkdir -p "$out/runs/$(basename "$run")"
-      for f in config.json progress.csv eval.csv; do
-        if [[ -f $run/$f ]]; then cp "$run/$f" "$out/runs/$(basename "$run")/"; fi
-      done
-    done
-    if [[ $name == paper ]]; then
-      "$repo/scripts/aggregate" "$P/sweep" --until $stage1 --out "$out/300k" \
-        --budgets 100000,200000,300000
-      "$repo/scripts/aggregate" "$P/sweep" --out "$out/1M" --budgets 100000,300000,500000,1000000
-    else  # bf16 beside the paper sweep's fp32 runs of the same configs and seeds
+    if [[ $name == bf16 ]]; then
+      out=$repo/examples/results/bf16
+      copy_runs "$P" "$out/runs"
+      # bf16 beside the paper sweep's fp32 runs of the same configs and seeds
       python3 "$out/summary.py" --figure "$out/300k" > "$out/comparison.md"
+    else
+      # One table of the paper's runs: the paper sweep's, with its plain-log MDPO-Auto runs
+      # renamed mdpo-auto-plain-log, and paper-auto's floored MDPO-Auto runs as mdpo-auto.
+      out=$repo/examples/results/paper
+      paper=$HOME/mdpo-paper auto=$HOME/mdpo-paper-auto
+      [[ -n ${PAPER_DIR:-} && $name == paper ]] && paper=$PAPER_DIR
+      [[ -n ${PAPER_DIR:-} && $name == paper-auto ]] && auto=$PAPER_DIR
+      copy_runs "$paper" "$out/runs" mdpo-auto__ mdpo-auto-plain-log__
+      [[ -d $auto/sweep ]] && copy_runs "$auto" "$out/runs"
+      "$repo/scripts/aggregate" "$out" --until $stage1 --out "$out/300k" \
+        --budgets 100000,200000,300000
+      "$repo/scripts/aggregate" "$out" --out "$out/1M" --budgets 100000,300000,500000,1000000
     fi
     ;;
   *) sed -n 2,20p "$0" >&2; exit 2 ;;

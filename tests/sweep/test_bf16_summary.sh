@@ -20,9 +20,9 @@ run() {
 run "$work/fp32" sac 0 400 1000 2000; run "$work/bf16" sac-bf16 0 410 1010 2010
 run "$work/fp32" sac 1 500 1200 2200; run "$work/bf16" sac-bf16 1 510 1210 2210
 run "$work/fp32" sac 2 600 1400 2400; run "$work/bf16" sac-bf16 2 610 1410 2410
-run "$work/fp32" mdpo-auto 0 500 600 700; run "$work/bf16" mdpo-auto-bf16 0 2500 2600 2700
-run "$work/fp32" mdpo-auto 1 550 650 750; run "$work/bf16" mdpo-auto-bf16 1 2550 2650 2750
-run "$work/fp32" mdpo-auto 2 600 700 800
+run "$work/fp32" mdpo-auto-plain-log 0 500 600 700; run "$work/bf16" mdpo-auto-bf16 0 2500 2600 2700
+run "$work/fp32" mdpo-auto-plain-log 1 550 650 750; run "$work/bf16" mdpo-auto-bf16 1 2550 2650 2750
+run "$work/fp32" mdpo-auto-plain-log 2 600 700 800
 mkdir -p "$work/bf16/mdpo-auto-bf16__Walker2d-v4__seed2"
 printf 'env_step,return_mean,return_std\n100000,2600,0\n200000,2700,0\n' \
   > "$work/bf16/mdpo-auto-bf16__Walker2d-v4__seed2/eval.csv"
@@ -31,9 +31,9 @@ out=$(python3 "$root/examples/results/bf16/summary.py" --fp32 "$work/fp32" --bf1
 echo "$out"
 grep -qF '| sac | 100k | 500 ± 113 (n = 3) | 510 ± 113 (n = 3) | yes |' <<< "$out" || fail "sac 100k"
 grep -qF '| sac | 300k | 2200 ± 226 (n = 3) | 2210 ± 226 (n = 3) | yes |' <<< "$out" || fail "sac 300k"
-grep -qF '| mdpo-auto | 200k | 650 ± 57 (n = 3) | 2650 ± 57 (n = 3) | **no** |' <<< "$out" ||
+grep -qF '| mdpo-auto-plain-log | 200k | 650 ± 57 (n = 3) | 2650 ± 57 (n = 3) | **no** |' <<< "$out" ||
   fail "mdpo-auto 200k"
-grep -qF '| mdpo-auto | 300k | 750 ± 57 (n = 3) | 2725 ± 49 (n = 2) | **no** |' <<< "$out" ||
+grep -qF '| mdpo-auto-plain-log | 300k | 750 ± 57 (n = 3) | 2725 ± 49 (n = 2) | **no** |' <<< "$out" ||
   fail "mdpo-auto 300k (n = 2)"
 
 # One bf16 seed only: no interval, no verdict.

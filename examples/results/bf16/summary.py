@@ -20,7 +20,10 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
-ALGOS = ["sac", "mdpo-auto"]
+# (fp32 runs, bf16 runs). The bf16 check's MDPO-Auto runs come from a binary before --log-type,
+# so they take the plain log: the paper sweep's first MDPO-Auto runs, which did too (committed as
+# mdpo-auto-plain-log), are their fp32 twins, not the floored q-log runs that replaced them.
+ALGOS = [("sac", "sac-bf16"), ("mdpo-auto-plain-log", "mdpo-auto-bf16")]
 SEEDS = [0, 1, 2]
 BUDGETS = [100000, 200000, 300000]
 
@@ -65,10 +68,10 @@ def verdict(a, b):
 def figure(bf16, fp32, out):
     with tempfile.TemporaryDirectory() as tmp:
         os.makedirs(os.path.join(tmp, "runs"))
-        for algo in ALGOS:
+        for algo, algo_bf16 in ALGOS:
             for seed in SEEDS:
                 for src, tag in ((run_dir(fp32, algo, seed), "fp32"),
-                                 (run_dir(bf16, algo + "-bf16", seed), "bf16")):
+                                 (run_dir(bf16, algo_bf16, seed), "bf16")):
                     if os.path.exists(os.path.join(src, "eval.csv")):
                         os.symlink(src, run_dir(os.path.join(tmp, "runs"), f"{algo}-{tag}", seed))
         subprocess.run([os.path.join(REPO, "scripts", "aggregate"), tmp, "--until", "300000",
@@ -87,9 +90,9 @@ def main():
             sys.exit(f"summary.py: {d}: no such folder")
     print("| algorithm | env steps | fp32 | bf16 | within each other's 95% interval |")
     print("|---|---|---|---|---|")
-    for algo in ALGOS:
+    for algo, algo_bf16 in ALGOS:
         fp = [returns_at(run_dir(a.fp32, algo, s)) for s in SEEDS]
-        bf = [returns_at(run_dir(a.bf16, algo + "-bf16", s)) for s in SEEDS]
+        bf = [returns_at(run_dir(a.bf16, algo_bf16, s)) for s in SEEDS]
         for budget in BUDGETS:
             f_text, f = cell([r[budget] for r in fp if budget in r])
             b_text, b = cell([r[budget] for r in bf if budget in r])
