@@ -20,6 +20,7 @@ run() {
 run "$work/fp32" sac 0 400 1000 2000; run "$work/bf16" sac-bf16 0 410 1010 2010
 run "$work/fp32" sac 1 500 1200 2200; run "$work/bf16" sac-bf16 1 510 1210 2210
 run "$work/fp32" sac 2 600 1400 2400; run "$work/bf16" sac-bf16 2 610 1410 2410
+run "$work/fp32" sac 3 9000 9000 9000  # no bf16 twin: left out
 run "$work/fp32" mdpo-auto-plain-log 0 500 600 700; run "$work/bf16" mdpo-auto-bf16 0 2500 2600 2700
 run "$work/fp32" mdpo-auto-plain-log 1 550 650 750; run "$work/bf16" mdpo-auto-bf16 1 2550 2650 2750
 run "$work/fp32" mdpo-auto-plain-log 2 600 700 800
@@ -36,10 +37,10 @@ grep -qF '| mdpo-auto-plain-log | 200k | 650 ± 57 (n = 3) | 2650 ± 57 (n = 3) 
 grep -qF '| mdpo-auto-plain-log | 300k | 750 ± 57 (n = 3) | 2725 ± 49 (n = 2) | **no** |' <<< "$out" ||
   fail "mdpo-auto 300k (n = 2)"
 
-# One bf16 seed only: no interval, no verdict.
+# One bf16 seed only: its fp32 twin alone beside it, no interval, no verdict.
 rm -rf "$work/bf16"/sac-bf16__Walker2d-v4__seed{1,2}
 out=$(python3 "$root/examples/results/bf16/summary.py" --fp32 "$work/fp32" --bf16 "$work/bf16")
-grep -qF '| sac | 100k | 500 ± 113 (n = 3) | 410 (n = 1) | – |' <<< "$out" || fail "n = 1: $out"
+grep -qF '| sac | 100k | 400 (n = 1) | 410 (n = 1) | – |' <<< "$out" || fail "n = 1: $out"
 
 err=$(python3 "$root/examples/results/bf16/summary.py" --fp32 "$work/none" --bf16 "$work/bf16" 2>&1) &&
   fail "a missing folder was accepted"

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Issue 13's learning check: Walker2d-v4 SAC and MDPO-Auto, seeds 0-2, --precision bf16 against
-the paper sweep's fp32 runs of the same configs and seeds, at 100k, 200k and 300k env steps.
+"""Issue 13's learning check: Walker2d-v4 SAC and MDPO-Auto, --precision bf16 against the paper
+sweep's fp32 runs of the same configs and seeds (those with a bf16 run), at 100k, 200k and 300k
+env steps.
 
   python3 examples/results/bf16/summary.py [--bf16 RUNS] [--fp32 RUNS] [--figure DIR]
 
@@ -24,12 +25,16 @@ REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 # so they take the plain log: the paper sweep's first MDPO-Auto runs, which did too (committed as
 # mdpo-auto-plain-log), are their fp32 twins, not the floored q-log runs that replaced them.
 ALGOS = [("sac", "sac-bf16"), ("mdpo-auto-plain-log", "mdpo-auto-bf16")]
-SEEDS = [0, 1, 2]
+SEEDS = range(10)  # of these, the seeds with a bf16 run: each compares to its own fp32 twin
 BUDGETS = [100000, 200000, 300000]
 
 
 def run_dir(root, algo, seed):
     return os.path.join(root, f"{algo}__Walker2d-v4__seed{seed}")
+
+
+def twin_seeds(bf16, algo_bf16):
+    return [s for s in SEEDS if os.path.isdir(run_dir(bf16, algo_bf16, s))]
 
 
 def returns_at(path):
@@ -69,7 +74,7 @@ def figure(bf16, fp32, out):
     with tempfile.TemporaryDirectory() as tmp:
         os.makedirs(os.path.join(tmp, "runs"))
         for algo, algo_bf16 in ALGOS:
-            for seed in SEEDS:
+            for seed in twin_seeds(bf16, algo_bf16):
                 for src, tag in ((run_dir(fp32, algo, seed), "fp32"),
                                  (run_dir(bf16, algo_bf16, seed), "bf16")):
                     if os.path.exists(os.path.join(src, "eval.csv")):
@@ -91,8 +96,9 @@ def main():
     print("| algorithm | env steps | fp32 | bf16 | within each other's 95% interval |")
     print("|---|---|---|---|---|")
     for algo, algo_bf16 in ALGOS:
-        fp = [returns_at(run_dir(a.fp32, algo, s)) for s in SEEDS]
-        bf = [returns_at(run_dir(a.bf16, algo_bf16, s)) for s in SEEDS]
+        seeds = twin_seeds(a.bf16, algo_bf16)
+        fp = [returns_at(run_dir(a.fp32, algo, s)) for s in seeds]
+        bf = [returns_at(run_dir(a.bf16, algo_bf16, s)) for s in seeds]
         for budget in BUDGETS:
             f_text, f = cell([r[budget] for r in fp if budget in r])
             b_text, b = cell([r[budget] for r in bf if budget in r])
