@@ -72,11 +72,22 @@ case ${1:-} in
     # own whatever the processes' nice value (measured: runs at nice 19 took 67% of a core each
     # beside a build at nice 0 that got 14%), so the session's autogroup is niced too, from
     # inside it (written from here, it could still be this shell's).
+    # On a machine that runs paper-auto too, the paper sweep's stage 2 waits for paper-auto's
+    # stage 1 (its stage1_done): the paper's runs all reach 300k before any goes past it.
+    wait_for=
+    if [[ $name == paper && -d $HOME/mdpo-paper-auto ]]; then
+      wait_for=$HOME/mdpo-paper-auto/stage1_done
+    fi
     MDPO=$P/build/rl/mdpo setsid nice -n 19 bash -c "
       echo 19 > /proc/self/autogroup 2> /dev/null || true
       scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs --until $stage1 &&
+      touch '$P/stage1_done' &&
       scripts/aggregate '$P/sweep' --until $stage1 --out '$P/figures_300k' \
         --budgets 100000,200000,300000 &&
+      if [[ -n '$wait_for' && ! -f '$wait_for' ]]; then
+        echo 'run_paper.sh: stage 1 done; stage 2 waits for $wait_for (start again then)'
+        exit 0
+      fi &&
       scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs" >> "$P/run.log" 2>&1 &
     echo $! > "$P/pgid"  # setsid makes the child a group leader: its pid is the group's id
     echo "run_paper.sh: running in $P (process group $!, $jobs jobs); log $P/run.log"
