@@ -80,7 +80,12 @@ case ${1:-} in
     fi
     MDPO=$P/build/rl/mdpo setsid nice -n 19 bash -c "
       echo 19 > /proc/self/autogroup 2> /dev/null || true
-      scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs --until $stage1 &&
+      scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs --until $stage1
+      # The stage is done when no run is new or unfinished: a run that failed (diverged: mdpo
+      # exits 2 on NaN actions, and again on every retry from its checkpoint) is reported, not
+      # waited for; stage 2 retries it like any other.
+      scripts/sweep status $sweep_file --dir '$P/sweep' |
+        awk '\$2 == \"new\" || \$2 == \"unfinished\" { left = 1 } END { exit left }' &&
       touch '$P/stage1_done' &&
       scripts/aggregate '$P/sweep' --until $stage1 --out '$P/figures_300k' \
         --budgets 100000,200000,300000 &&
