@@ -16,7 +16,8 @@ run() {
     > "$1/$2__Walker2d-v4__seed$3/eval.csv"
 }
 # SAC: bf16 = fp32 + 10 on every seed (means 10 apart, intervals ±113: yes). MDPO-Auto: bf16
-# 2000 above with a spread of 100 (no). MDPO-Auto bf16 seed 2 stops before 300k: n = 2 there.
+# 2000 above with a spread of 100 (no). MDPO-Auto bf16 seed 2 stops before 300k: n = 2 there,
+# for fp32 too (its seed 2 twin is left out).
 run "$work/fp32" sac 0 400 1000 2000; run "$work/bf16" sac-bf16 0 410 1010 2010
 run "$work/fp32" sac 1 500 1200 2200; run "$work/bf16" sac-bf16 1 510 1210 2210
 run "$work/fp32" sac 2 600 1400 2400; run "$work/bf16" sac-bf16 2 610 1410 2410
@@ -34,7 +35,7 @@ grep -qF '| sac | 100k | 500 ± 113 (n = 3) | 510 ± 113 (n = 3) | yes |' <<< "$
 grep -qF '| sac | 300k | 2200 ± 226 (n = 3) | 2210 ± 226 (n = 3) | yes |' <<< "$out" || fail "sac 300k"
 grep -qF '| mdpo-auto-plain-log | 200k | 650 ± 57 (n = 3) | 2650 ± 57 (n = 3) | **no** |' <<< "$out" ||
   fail "mdpo-auto 200k"
-grep -qF '| mdpo-auto-plain-log | 300k | 750 ± 57 (n = 3) | 2725 ± 49 (n = 2) | **no** |' <<< "$out" ||
+grep -qF '| mdpo-auto-plain-log | 300k | 725 ± 49 (n = 2) | 2725 ± 49 (n = 2) | **no** |' <<< "$out" ||
   fail "mdpo-auto 300k (n = 2)"
 
 # One bf16 seed only: its fp32 twin alone beside it, no interval, no verdict.

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Issue 13's learning check: Walker2d-v4 SAC and MDPO-Auto, --precision bf16 against the paper
-sweep's fp32 runs of the same configs and seeds (those with a bf16 run), at 100k, 200k and 300k
-env steps.
+sweep's fp32 runs of the same configs and seeds (at each budget, the seeds whose bf16 run reached
+it), at 100k, 200k and 300k env steps.
 
   python3 examples/results/bf16/summary.py [--bf16 RUNS] [--fp32 RUNS] [--figure DIR]
 
@@ -100,8 +100,10 @@ def main():
         fp = [returns_at(run_dir(a.fp32, algo, s)) for s in seeds]
         bf = [returns_at(run_dir(a.bf16, algo_bf16, s)) for s in seeds]
         for budget in BUDGETS:
-            f_text, f = cell([r[budget] for r in fp if budget in r])
-            b_text, b = cell([r[budget] for r in bf if budget in r])
+            # The seeds whose bf16 run reached the budget, and their fp32 twins.
+            pairs = [(f, b) for f, b in zip(fp, bf) if budget in b]
+            f_text, f = cell([f[budget] for f, _ in pairs if budget in f])
+            b_text, b = cell([b[budget] for _, b in pairs])
             print(f"| {algo} | {budget // 1000}k | {f_text} | {b_text} | {verdict(f, b)} |")
     if a.figure:
         figure(a.bf16, a.fp32, a.figure)
