@@ -163,10 +163,10 @@ void finalize(TrainConfig& c) {
     preset_sets(c.bregman_step == 0.4, "bregman-step", "0.4");
     preset_sets(c.bregman == Bregman::kKl && c.tsallis_q == defaults.tsallis_q, "bregman", "kl");
     preset_sets(c.log_type == defaults.log_type || c.log_type == LogType::kLog, "log-type", "log");
-    c.old_policy_interval = 1;  // --sgd_steps=1: pi_k is re-copied after every step
-    c.bregman_step = 0.4;       // --klcoeff=0.4
-    c.bregman = Bregman::kKl;   // log_type = "log": Shannon log-probabilities, no floor...
-    c.log_type = LogType::kLog;
+    c.old_policy_interval = 1;           // --sgd_steps=1: pi_k is re-copied after every step
+    c.bregman_step = 0.4;                // --klcoeff=0.4
+    c.bregman = Bregman::kKl;            // log_type = "log": Shannon log-probabilities...
+    c.log_type = LogType::kLog;          // ...plain, without the q-log's floor...
     c.old_term_scale = 2.0;              // ...with --tsallis_coeff=2.0 on the old-policy term only
     c.deterministic_exploration = true;  // policy_tf.step(obs, deterministic=True)
     c.timeout_terminal = true;           // plain SB2 buffer: done = terminal
