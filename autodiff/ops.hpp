@@ -100,9 +100,10 @@ Var<T> row_mean(Var<T> x);  // over the columns: R x 1
 // Per-dimension log-density of a = tanh(u) with u ~ N(mu, exp(log_std)^2), all R x A:
 //   -((u - mu) / sigma)^2 / 2 - log_std - log(2 pi) / 2 - log(1 - tanh(u)^2),
 // the squash term in the stable form log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)).
-// row_sum of it is log pi(a|s).
+// row_sum of it is log pi(a|s). squash_eps > 0 takes log(1 - tanh(u)^2 + squash_eps) instead
+// (SB2's and the released MDPO code's 1e-6): bounded by -log squash_eps where tanh saturates.
 template <class T>
-Var<T> tanh_gaussian_log_prob(Var<T> u, Var<T> mu, Var<T> log_std);
+Var<T> tanh_gaussian_log_prob(Var<T> u, Var<T> mu, Var<T> log_std, T squash_eps = T(0));
 
 // Operators: elementwise and broadcasting (matmul is never an operator).
 template <class T>

@@ -208,6 +208,10 @@ const std::vector<Flag>& flags() {
        [](const TrainConfig& c) { return hidden_text(c.hidden); }, false, true, true},
       MDPO_ENUM(log_std_bound, "log-std-bound", "clamp ([-20, 2], SB3) or tanh ([-5, 2], CleanRL)",
                 kLogStdBounds),
+      MDPO_NUM(squash_eps, "squash-eps",
+               "log pi's squash term: 0 takes the exact log(1 - tanh(u)^2); eps in (0, 1) takes "
+               "log(1 - a^2 + eps), bounded by -log eps where tanh saturates (SB2, SB3 and the "
+               "released MDPO code: 1e-6)"),
       MDPO_ENUM(coef_loss, "coef-loss",
                 "entropy coefficient loss: log (-log c (log pi + H)) or direct", kCoefLosses),
   };

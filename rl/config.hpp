@@ -69,6 +69,7 @@ struct TrainConfig {
   std::int64_t pause_at = 0;
   std::vector<Index> hidden = {256, 256};
   LogStdBound log_std_bound = LogStdBound::kClamp;
+  double squash_eps = 0;  // of log pi's squash term: 0 exact, else log(1 - a^2 + eps)
   CoefLossForm coef_loss = CoefLossForm::kLog;
   LogType log_type = LogType::kQLog;  // MDPO's l_q: floored q-log (its code) or plain log
   // Set by presets (no flag): the released code's behaviour.

@@ -17,6 +17,9 @@ TanhGaussianPolicy<T>::TanhGaussianPolicy(const PolicyConfig& config, nn::Rng& r
     throw std::invalid_argument(name + ": observation and action sizes and at least one hidden " +
                                 "layer are needed");
   }
+  if (!(config.squash_eps >= 0 && config.squash_eps < 1)) {
+    throw std::invalid_argument(name + ": squash_eps must be in [0, 1)");
+  }
   std::vector<Index> sizes = {config.obs_dim};
   sizes.insert(sizes.end(), config.hidden.begin(), config.hidden.end());
   trunk_ = nn::MLP<T>(sizes, name + ".trunk", rng, /*relu_last=*/true);
@@ -32,7 +35,7 @@ PolicyDist<T> TanhGaussianPolicy<T>::dist(Tape<T>& t, Var<T> obs, Grad grad) {
   }
   Var<T> h = trunk_(t, obs, grad);
   Var<T> mu = mu_head_(t, h, false, grad);
-  return {mu, bound_log_std(log_std_head_(t, h, false, grad))};
+  return {mu, bound_log_std(log_std_head_(t, h, false, grad)), T(config_.squash_eps)};
 }
 
 template <class T>
@@ -66,8 +69,11 @@ PolicySample<T> TanhGaussianPolicy<T>::sample_beside(Tape<T>& t, Var<T> obs, Var
   };
   Var<T> mu = heads(mu_head_, other.mu_head_);
   Var<T> raw = heads(log_std_head_, other.log_std_head_);
-  other_dist = {ad::slice_cols(mu, a, a), other.bound_log_std(ad::slice_cols(raw, a, a))};
-  return sample_of({ad::slice_cols(mu, 0, a), bound_log_std(ad::slice_cols(raw, 0, a))}, obs, eps);
+  other_dist = {ad::slice_cols(mu, a, a), other.bound_log_std(ad::slice_cols(raw, a, a)),
+                T(other.config_.squash_eps)};
+  return sample_of(
+      {ad::slice_cols(mu, 0, a), bound_log_std(ad::slice_cols(raw, 0, a)), T(config_.squash_eps)},
+      obs, eps);
 }
 
 template <class T>
@@ -107,7 +113,7 @@ nn::ConstParameterList<T> TanhGaussianPolicy<T>::parameters() const {
 
 template <class T>
 Var<T> squashed_log_prob_dims(Var<T> u, const PolicyDist<T>& dist) {
-  return ad::tanh_gaussian_log_prob(u, dist.mu, dist.log_std);
+  return ad::tanh_gaussian_log_prob(u, dist.mu, dist.log_std, dist.squash_eps);
 }
 
 template class TanhGaussianPolicy<float>;

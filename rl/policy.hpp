@@ -2,7 +2,7 @@
 //
 //   trunk: obs -> 256 -> 256 (ReLU), heads mu and log_std (Linear each)
 //   u = mu + exp(log_std) * eps,  a = tanh(u),  deterministic action tanh(mu)
-//   log pi(a|s) = sum_i [log N(u_i; mu_i, sigma_i) - log(1 - tanh(u_i)^2)]
+//   log pi(a|s) = sum_i [log N(u_i; mu_i, sigma_i) - log(1 - tanh(u_i)^2 (+ squash_eps))]
 #pragma once
 
 #include <string>
@@ -29,12 +29,17 @@ struct PolicyConfig {
   Index act_dim = 0;
   std::vector<Index> hidden = {256, 256};
   LogStdBound log_std_bound = LogStdBound::kClamp;
+  // The squash term of log pi: 0 takes the exact log(1 - tanh(u)^2); eps > 0 takes
+  // log(1 - a^2 + eps), as SB2, SB3 and the released MDPO code do with 1e-6, which bounds the
+  // term by -log eps where tanh saturates (ad::tanh_gaussian_log_prob).
+  double squash_eps = 0;
 };
 
-// The Gaussian before the squash, per state: both B x A.
+// The Gaussian before the squash, per state: both B x A; squash_eps is its policy's.
 template <class T>
 struct PolicyDist {
   Var<T> mu, log_std;
+  T squash_eps = T(0);
 };
 
 // A reparameterized sample at a batch of states.

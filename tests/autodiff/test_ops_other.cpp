@@ -96,6 +96,25 @@ TEST_CASE("reductions: exact values and shapes") {
   CHECK(row_mean(v).value() == rs / 3);
 }
 
+TEST_CASE("tanh_gaussian_log_prob: squash_eps bounds the squash term by -log eps") {
+  Tape<double> t;
+  Mat u(1, 4);
+  u << 0.0, 3.0, -9.0, 30.0;
+  const Mat zero = Mat::Zero(1, 4);
+  const Mat exact = tanh_gaussian_log_prob(t.input(u), t.input(zero), t.input(zero)).value();
+  const Mat eps = tanh_gaussian_log_prob(t.input(u), t.input(zero), t.input(zero), 1e-6).value();
+  for (Index j = 0; j < 4; ++j) {
+    const double gauss = -0.5 * u(j) * u(j) - 0.5 * std::log(2 * M_PI);
+    const double sech2 = 1 / std::cosh(u(j)) / std::cosh(u(j));
+    CHECK(exact(j) == doctest::Approx(gauss - std::log(sech2)).epsilon(1e-12));
+    CHECK(eps(j) == doctest::Approx(gauss - std::log(sech2 + 1e-6)).epsilon(1e-12));
+    CHECK(eps(j) - gauss <= -std::log(1e-6) + 1e-12);
+  }
+  CHECK(exact(3) - eps(3) > 40);  // 2|u| - 1.39 against 13.8
+  CHECK_THROWS_AS(tanh_gaussian_log_prob(t.input(u), t.input(zero), t.input(zero), -1.0),
+                  std::invalid_argument);
+}
+
 TEST_CASE("tanh_gaussian_log_prob: gradients in u, mu and log_std") {
   auto f = [](Tape<double>&, const Vs& v) { return tanh_gaussian_log_prob(v[0], v[1], v[2]); };
   expect_gradients(
@@ -104,6 +123,12 @@ TEST_CASE("tanh_gaussian_log_prob: gradients in u, mu and log_std") {
   expect_gradients(
       "tanh_gaussian_log_prob 16x6 (|u| up to 8)", f,
       {random_matrix(16, 6, 43, -8, 8), random_matrix(16, 6, 44), random_matrix(16, 6, 45, -2, 1)});
+  // The squash term log(1 - tanh(u)^2 + 1e-6), through saturation (|u| up to 12).
+  expect_gradients(
+      "tanh_gaussian_log_prob, squash_eps 1e-6",
+      [](Tape<double>&, const Vs& v) { return tanh_gaussian_log_prob(v[0], v[1], v[2], 1e-6); },
+      {random_matrix(16, 6, 49, -12, 12), random_matrix(16, 6, 50),
+       random_matrix(16, 6, 51, -2, 1)});
   // The reparameterized form: u = mu + exp(log_std) eps with eps fixed, summed over dims.
   const Mat eps = random_matrix(5, 3, 46, -2, 2);
   expect_gradients("reparameterized log pi",

@@ -111,6 +111,22 @@ TEST_CASE("config: --log-type, and the runs written before it resume as they beg
   CHECK(back.log_type == LogType::kLog);
 }
 
+TEST_CASE("config: --squash-eps reaches the policy of every algorithm") {
+  for (const char* algo : {"sac", "mdpo", "mdpo-auto"}) {
+    CHECK(agent_config(parse({"--algo", algo, "--squash-eps", "1e-6"}), 17, 6).squash_eps == 1e-6);
+  }
+  CHECK(agent_config(parse({}), 17, 6).squash_eps == 0);
+  CHECK(error_of({"--squash-eps", "-1e-6"}) == "--squash-eps: must be in [0, 1)");
+  CHECK(error_of({"--squash-eps", "1"}) == "--squash-eps: must be in [0, 1)");
+  CHECK(error_of({"--squash-eps", "x"}) == "--squash-eps: expected a finite number, got 'x'");
+  TrainConfig back;  // config.json keeps it; one without the key (older runs) is exact
+  apply_config_json(config_json(parse({"--squash-eps", "1e-6"})), "run", back);
+  CHECK(back.squash_eps == 1e-6);
+  TrainConfig old;
+  apply_config_json(R"({"settings": {"algo": "sac"}})", "old run", old);
+  CHECK(old.squash_eps == 0);
+}
+
 TEST_CASE("config: every bad flag or value is one clear line") {
   CHECK(error_of({"--gama", "0.9"}) == "unknown flag --gama (see mdpo train --help)");
   CHECK(error_of({"--gamma", "abc"}) == "--gamma: expected a finite number, got 'abc'");

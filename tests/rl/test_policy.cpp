@@ -149,6 +149,45 @@ V policy_loss(Tape<double>& t, Fixture& f, bool beside) {
   return mdpo_policy_loss<double>(t, obs, s, old, f.q1, k);
 }
 
+TEST_CASE("policy: squash_eps takes log(1 - a^2 + eps) in log pi, here and beside pi_k") {
+  // mu 9 saturates tanh: 1 - a^2 is 1e-7..1e-8, where the exact and the bounded terms part.
+  nn::Rng rng(3);
+  Policy exact = constant_policy(9.0, -1.0, LogStdBound::kClamp, rng);
+  PolicyConfig pc = exact.config();
+  pc.squash_eps = 1e-6;
+  Policy bounded(pc, rng);
+  nn::ParameterSet<double> from = exact.parameters(), to = bounded.parameters();
+  for (std::size_t i = 0; i < from.size(); ++i) to[i].value = from[i].value;
+  const M obs = ad::random_matrix(kBatch, kObs, 5), eps = ad::random_matrix(kBatch, kAct, 6, -2, 2);
+  Tape<double> t;
+  PolicySample<double> e = exact.sample(t, t.input(obs), t.input(eps));
+  PolicySample<double> b = bounded.sample(t, t.input(obs), t.input(eps));
+  CHECK(b.dist.squash_eps == 1e-6);
+  for (Index i = 0; i < kBatch; ++i) {
+    for (Index j = 0; j < kAct; ++j) {
+      const double u = e.u.value()(i, j), sech2 = 1 / (std::cosh(u) * std::cosh(u));
+      const double gauss = e.log_prob_dims.value()(i, j) + std::log(sech2);
+      CHECK(b.log_prob_dims.value()(i, j) ==
+            doctest::Approx(gauss - std::log(sech2 + 1e-6)).epsilon(1e-12));
+      CHECK(e.log_prob_dims.value()(i, j) - b.log_prob_dims.value()(i, j) > 1);
+    }
+  }
+  // pi_k's dist computed beside the sample carries pi_k's own squash_eps.
+  PolicyDist<double> old;
+  PolicySample<double> s = exact.sample_beside(t, t.input(obs), t.input(eps), bounded, old);
+  CHECK(s.dist.squash_eps == 0);
+  CHECK(old.squash_eps == 1e-6);
+  CHECK(squashed_log_prob_dims(s.u, old).value().isApprox(b.log_prob_dims.value(), 1e-12));
+  expect_gradients(
+      "log pi, squash_eps 1e-6, saturated",
+      [&](Tape<double>& tt) { return bounded.sample(tt, tt.input(obs), tt.input(eps)).log_prob; },
+      bounded.parameters());
+  for (double bad : {-1e-6, 1.0}) {
+    pc.squash_eps = bad;
+    CHECK_THROWS_AS(Policy(pc, rng), std::invalid_argument);
+  }
+}
+
 TEST_CASE("policy: sample_beside = sample and the other's dist, values and gradients") {
   for (LogStdBound bound : {LogStdBound::kClamp, LogStdBound::kTanh}) {
     Fixture f;
