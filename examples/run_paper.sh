@@ -4,6 +4,7 @@
 # across sessions, in two stages: every run reaches 300,000 steps before any goes past it.
 #
 #   examples/run_paper.sh start [JOBS]   pin a binary (first time), run the current stage
+#   examples/run_paper.sh pin            only pin the binary (build it now, run later)
 #   examples/run_paper.sh stop           SIGTERM: every run checkpoints; start resumes them
 #   examples/run_paper.sh pause|continue SIGSTOP / SIGCONT (around a benchmark)
 #   examples/run_paper.sh status         each run's state and step
@@ -16,6 +17,9 @@
 # examples/sweeps/paper-auto.json: the paper's MDPO-Auto runs again with the floored q-log (the
 # project machine's first paper sweep, pinned before --log-type, ran them with the plain log);
 # its results go into examples/results/paper/ beside the paper sweep's (aggregate, below).
+# EXPERIMENT=tsallis-squash runs examples/sweeps/tsallis-squash.json (issue 12's ablation: the
+# paper's MDPO-Tsallis with the released code's squash term, --squash-eps 1e-6, 300k steps),
+# results in examples/results/tsallis_squash/ beside the paper sweep's MDPO-Tsallis to 300k.
 #
 # Everything lives in one fixed folder outside the checkout, PAPER_DIR (default
 # $HOME/mdpo-$EXPERIMENT), so the next session on the machine resumes it: src/ (this commit's
@@ -24,8 +28,8 @@
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 name=${EXPERIMENT:-paper}
-if [[ $name != paper && $name != bf16 && $name != paper-auto ]]; then
-  echo "run_paper.sh: EXPERIMENT must be paper, bf16 or paper-auto, got '$name'" >&2
+if [[ $name != paper && $name != bf16 && $name != paper-auto && $name != tsallis-squash ]]; then
+  echo "run_paper.sh: EXPERIMENT must be paper, bf16, paper-auto or tsallis-squash, got '$name'" >&2
   exit 2
 fi
 P=${PAPER_DIR:-$HOME/mdpo-$name}
@@ -105,6 +109,7 @@ case ${1:-} in
     running && { echo "run_paper.sh: still running after 120 s" >&2; exit 1; }
     echo "run_paper.sh: stopped; every run checkpointed"
     ;;
+  pin) pin ;;
   pause) running && kill -STOP -- "-$(cat "$P/pgid")" ;;
   continue) running && kill -CONT -- "-$(cat "$P/pgid")" ;;
   status) MDPO=$P/build/rl/mdpo "$P/src/scripts/sweep" status "$P/src/$sweep_file" --dir "$P/sweep" ;;
@@ -114,6 +119,15 @@ case ${1:-} in
       copy_runs "$P" "$out/runs"
       # bf16 beside the paper sweep's fp32 runs of the same configs and seeds
       python3 "$out/summary.py" --figure "$out/300k" > "$out/comparison.md"
+    elif [[ $name == tsallis-squash ]]; then
+      out=$repo/examples/results/tsallis_squash
+      copy_runs "$P" "$out/runs"
+      # the paper sweep's MDPO-Tsallis (exact squash term), the same seeds, to 300k
+      for run in "$repo"/examples/results/paper/runs/mdpo-tsallis__*/; do
+        mkdir -p "$out/runs/$(basename "$run")"
+        cp "$run"/*.csv "$run"/config.json "$out/runs/$(basename "$run")/"
+      done
+      "$repo/scripts/aggregate" "$out" --until $stage1 --out "$out" --budgets 100000,200000,300000
     else
       # One table of the paper's runs: the paper sweep's, with its plain-log MDPO-Auto runs
       # renamed mdpo-auto-plain-log, and paper-auto's floored MDPO-Auto runs as mdpo-auto.
