@@ -87,7 +87,8 @@ case ${1:-} in
       scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs --until $stage1
       # The stage is done when no run is new or unfinished: a run that failed (diverged: mdpo
       # exits 2 on NaN actions, and again on every retry from its checkpoint) is reported, not
-      # waited for; stage 2 retries it like any other.
+      # waited for (a pinned source from before scripts/sweep settled exit-2 failures retries it
+      # at every start: the paper sweep's plain-log seed 4, about 8k steps each time).
       scripts/sweep status $sweep_file --dir '$P/sweep' |
         awk '\$2 == \"new\" || \$2 == \"unfinished\" { left = 1 } END { exit left }' &&
       touch '$P/stage1_done' &&

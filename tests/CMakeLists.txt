@@ -92,6 +92,9 @@ add_test(NAME "sweep: a stopped local sweep resumes, keeps finished runs, and ag
 add_test(NAME "sweep: --until pauses every run at a step, the next stage takes them to the end"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_stages.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_stages)
+add_test(NAME "sweep: a run failed with exit status 2 is settled, retried only with --retry-failed"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_failed.sh $<TARGET_FILE:mdpo>
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_failed)
 add_test(NAME "sweep: the bf16 learning check's table (examples/results/bf16/summary.py)"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_bf16_summary.sh
           ${CMAKE_CURRENT_BINARY_DIR}/bf16_summary)
