@@ -43,6 +43,12 @@ rm -rf "$work/bf16"/sac-bf16__Walker2d-v4__seed{1,2}
 out=$(python3 "$root/examples/results/bf16/summary.py" --fp32 "$work/fp32" --bf16 "$work/bf16")
 grep -qF '| sac | 100k | 400 (n = 1) | 410 (n = 1) | – |' <<< "$out" || fail "n = 1: $out"
 
+# Twins are found by their folders, whatever the seed: seed 0 moved to seed 12 reads the same.
+mv "$work/bf16/sac-bf16__Walker2d-v4__seed0" "$work/bf16/sac-bf16__Walker2d-v4__seed12"
+mv "$work/fp32/sac__Walker2d-v4__seed0" "$work/fp32/sac__Walker2d-v4__seed12"
+out=$(python3 "$root/examples/results/bf16/summary.py" --fp32 "$work/fp32" --bf16 "$work/bf16")
+grep -qF '| sac | 100k | 400 (n = 1) | 410 (n = 1) | – |' <<< "$out" || fail "seed 12: $out"
+
 err=$(python3 "$root/examples/results/bf16/summary.py" --fp32 "$work/none" --bf16 "$work/bf16" 2>&1) &&
   fail "a missing folder was accepted"
 [[ $err == "summary.py: $work/none: no such folder" ]] || fail "[$err]"

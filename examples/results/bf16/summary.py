@@ -25,7 +25,6 @@ REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 # so they take the plain log: the paper sweep's first MDPO-Auto runs, which did too (committed as
 # mdpo-auto-plain-log), are their fp32 twins, not the floored q-log runs that replaced them.
 ALGOS = [("sac", "sac-bf16"), ("mdpo-auto-plain-log", "mdpo-auto-bf16")]
-SEEDS = range(10)  # of these, the seeds with a bf16 run: each compares to its own fp32 twin
 BUDGETS = [100000, 200000, 300000]
 
 
@@ -34,7 +33,12 @@ def run_dir(root, algo, seed):
 
 
 def twin_seeds(bf16, algo_bf16):
-    return [s for s in SEEDS if os.path.isdir(run_dir(bf16, algo_bf16, s))]
+    """The seeds with a bf16 run (each compares to its own fp32 twin), from the run folders."""
+    prefix = f"{algo_bf16}__Walker2d-v4__seed"
+    names = os.listdir(bf16) if os.path.isdir(bf16) else []
+    return sorted(int(n[len(prefix):]) for n in names
+                  if n.startswith(prefix) and n[len(prefix):].isdigit() and
+                  os.path.isdir(os.path.join(bf16, n)))
 
 
 def returns_at(path):
