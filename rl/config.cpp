@@ -171,7 +171,8 @@ const std::vector<Flag>& flags() {
       MDPO_INT(threads, "threads", "threads of the gradient step's matrix products"),
       MDPO_ENUM(precision, "precision",
                 "fp32, or bf16: matrix products take bfloat16 inputs and accumulate in float "
-                "(needs AVX-512 BF16 or AMX)",
+                "(needs AVX-512 BF16 or AMX; measured to slow SAC's learning on Walker2d, "
+                "examples/results/bf16)",
                 kPrecisions),
       MDPO_STR(run_dir, "run-dir", "output folder (default runs/{env}__{algo}__{seed}__{time})"),
       MDPO_INT(eval_freq, "eval-freq", "env steps between evaluations"),
