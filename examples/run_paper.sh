@@ -49,11 +49,12 @@ pin() {
   echo "run_paper.sh: pinned $P/build/rl/mdpo at commit $commit"
 }
 
-# copy_runs DIR OUT [FROM TO]: each run's small outputs (never a checkpoint) from DIR/sweep/runs
-# into OUT, a run named FROM* renamed TO*.
+# copy_runs PREFIX OUT [FROM TO]: the small outputs (never a checkpoint) of each run folder
+# PREFIX*/ into OUT, a run named FROM* renamed TO*.
 copy_runs() {
   local run base
-  for run in "$1"/sweep/runs/*/; do
+  for run in "$1"*/; do
+    [[ -d $run ]] || continue  # no match: the pattern itself
     base=$(basename "$run")
     [[ $# -eq 4 && $base == "$3"* ]] && base=$4${base#"$3"}
     mkdir -p "$2/$base"
@@ -117,17 +118,14 @@ case ${1:-} in
   aggregate)
     if [[ $name == bf16 ]]; then
       out=$repo/examples/results/bf16
-      copy_runs "$P" "$out/runs"
+      copy_runs "$P/sweep/runs/" "$out/runs"
       # bf16 beside the paper sweep's fp32 runs of the same configs and seeds
       python3 "$out/summary.py" --figure "$out/300k" > "$out/comparison.md"
     elif [[ $name == tsallis-squash ]]; then
       out=$repo/examples/results/tsallis_squash
-      copy_runs "$P" "$out/runs"
+      copy_runs "$P/sweep/runs/" "$out/runs"
       # the paper sweep's MDPO-Tsallis (exact squash term), the same seeds, to 300k
-      for run in "$repo"/examples/results/paper/runs/mdpo-tsallis__*/; do
-        mkdir -p "$out/runs/$(basename "$run")"
-        cp "$run"/*.csv "$run"/config.json "$out/runs/$(basename "$run")/"
-      done
+      copy_runs "$repo/examples/results/paper/runs/mdpo-tsallis__" "$out/runs"
       "$repo/scripts/aggregate" "$out" --until $stage1 --out "$out" --budgets 100000,200000,300000
     else
       # One table of the paper's runs: the paper sweep's, with its plain-log MDPO-Auto runs
@@ -136,8 +134,8 @@ case ${1:-} in
       paper=$HOME/mdpo-paper auto=$HOME/mdpo-paper-auto
       [[ -n ${PAPER_DIR:-} && $name == paper ]] && paper=$PAPER_DIR
       [[ -n ${PAPER_DIR:-} && $name == paper-auto ]] && auto=$PAPER_DIR
-      copy_runs "$paper" "$out/runs" mdpo-auto__ mdpo-auto-plain-log__
-      [[ -d $auto/sweep ]] && copy_runs "$auto" "$out/runs"
+      copy_runs "$paper/sweep/runs/" "$out/runs" mdpo-auto__ mdpo-auto-plain-log__
+      [[ -d $auto/sweep ]] && copy_runs "$auto/sweep/runs/" "$out/runs"
       "$repo/scripts/aggregate" "$out" --until $stage1 --out "$out/300k" \
         --budgets 100000,200000,300000
       "$repo/scripts/aggregate" "$out" --out "$out/1M" --budgets 100000,300000,500000,1000000
