@@ -20,6 +20,11 @@
 # EXPERIMENT=tsallis-squash runs examples/sweeps/tsallis-squash.json (issue 12's ablation: the
 # paper's MDPO-Tsallis with the released code's squash term, --squash-eps 1e-6, 300k steps),
 # results in examples/results/tsallis_squash/ beside the paper sweep's MDPO-Tsallis to 300k.
+# EXPERIMENT=paper-1m runs examples/sweeps/paper.json again, on a binary of today's source (its
+# products in libxsmm, ~1.3x faster than the first sweep's Eigen; MDPO-Auto floored by default),
+# straight to 1M with no stage: stage 1 was done and committed by the first sweep, and the
+# sweep's folder does not outlive its machine, so only finished runs are safe (session 9 found
+# a new machine and lost every checkpoint). Results in examples/results/paper_1m/.
 #
 # Everything lives in one fixed folder outside the checkout, PAPER_DIR (default
 # $HOME/mdpo-$EXPERIMENT), so the next session on the machine resumes it: src/ (this commit's
@@ -28,13 +33,18 @@
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 name=${EXPERIMENT:-paper}
-if [[ $name != paper && $name != bf16 && $name != paper-auto && $name != tsallis-squash ]]; then
-  echo "run_paper.sh: EXPERIMENT must be paper, bf16, paper-auto or tsallis-squash, got '$name'" >&2
-  exit 2
-fi
+case $name in
+  paper | bf16 | paper-auto | tsallis-squash | paper-1m) ;;
+  *)
+    echo "run_paper.sh: EXPERIMENT must be paper, bf16, paper-auto, tsallis-squash or paper-1m," \
+      "got '$name'" >&2
+    exit 2
+    ;;
+esac
 P=${PAPER_DIR:-$HOME/mdpo-$name}
 stage1=300000
 sweep_file=examples/sweeps/$name.json
+[[ $name == paper-1m ]] && sweep_file=examples/sweeps/paper.json
 
 pin() {
   [[ -x $P/build/rl/mdpo ]] && return
@@ -83,6 +93,14 @@ case ${1:-} in
     if [[ $name == paper && -d $HOME/mdpo-paper-auto ]]; then
       wait_for=$HOME/mdpo-paper-auto/stage1_done
     fi
+    if [[ $name == paper-1m ]]; then
+      MDPO=$P/build/rl/mdpo setsid nice -n 19 bash -c "
+        echo 19 > /proc/self/autogroup 2> /dev/null || true
+        scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs" >> "$P/run.log" 2>&1 &
+      echo $! > "$P/pgid"
+      echo "run_paper.sh: running in $P (process group $!, $jobs jobs); log $P/run.log"
+      exit 0
+    fi
     MDPO=$P/build/rl/mdpo setsid nice -n 19 bash -c "
       echo 19 > /proc/self/autogroup 2> /dev/null || true
       scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs --until $stage1
@@ -121,6 +139,12 @@ case ${1:-} in
       copy_runs "$P/sweep/runs/" "$out/runs"
       # bf16 beside the paper sweep's fp32 runs of the same configs and seeds
       python3 "$out/summary.py" --figure "$out/300k" > "$out/comparison.md"
+    elif [[ $name == paper-1m ]]; then
+      out=$repo/examples/results/paper_1m
+      copy_runs "$P/sweep/runs/" "$out/runs"
+      "$repo/scripts/aggregate" "$out" --until $stage1 --out "$out/300k" \
+        --budgets 100000,200000,300000
+      "$repo/scripts/aggregate" "$out" --out "$out/1M" --budgets 100000,300000,500000,1000000
     elif [[ $name == tsallis-squash ]]; then
       out=$repo/examples/results/tsallis_squash
       copy_runs "$P/sweep/runs/" "$out/runs"
