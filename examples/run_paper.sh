@@ -24,12 +24,15 @@
 # products in libxsmm, ~1.3x faster than the first sweep's Eigen; MDPO-Auto floored by default),
 # straight to 1M with no stage: stage 1 was done and committed by the first sweep, and the
 # sweep's folder does not outlive its machine, so only finished runs are safe (session 9 found
-# a new machine and lost every checkpoint). Results in examples/results/paper_1m/.
+# a new machine and lost every checkpoint). Results in examples/results/paper_1m/. On a new
+# machine, start takes the runs committed there as finished (scripts/sweep restore, if the
+# pinned commit made them) and runs the others from step 0.
 #
 # Everything lives in one fixed folder outside the checkout, PAPER_DIR (default
-# $HOME/mdpo-$EXPERIMENT), so the next session on the machine resumes it: src/ (this commit's
-# source, from git archive), build/rl/mdpo (the pinned binary: rebuilding the checkout never changes a
-# running experiment), sweep/ (the runs, checkpoints included), run.log. The runs use nice 19.
+# $HOME/mdpo-$EXPERIMENT), so the next session on the machine resumes it: src/ (the source of the
+# experiment's own commit, below, from git archive; its scripts/sweep is the checkout's, copied at
+# every start), build/rl/mdpo (the pinned binary: rebuilding the checkout never changes a running
+# experiment), sweep/ (the runs, checkpoints included), run.log. The runs use nice 19.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 name=${EXPERIMENT:-paper}
@@ -42,6 +45,14 @@ case $name in
     ;;
 esac
 P=${PAPER_DIR:-$HOME/mdpo-$name}
+# Each experiment's binary comes from one commit, so that a new machine builds the same one.
+case $name in
+  paper) pinned=f64b8989cd3accaa9414a6f7267d1c0716af3991 ;;
+  paper-auto) pinned=b9735b95cbb579d598d6fc90c718e92ab01adfeb ;;
+  bf16) pinned=a70cbf33e20ae376fd95c097d01fd4fa4ca8b5c9 ;;
+  tsallis-squash) pinned=eea3a47acbfe13183c764c333966be3e15f0216a ;;
+  paper-1m) pinned=bc34d17ddcd8526b1734c134012f3407b5b34e75 ;;
+esac
 stage1=300000
 sweep_file=examples/sweeps/$name.json
 [[ $name == paper-1m ]] && sweep_file=examples/sweeps/paper.json
@@ -49,24 +60,29 @@ sweep_file=examples/sweeps/$name.json
 pin() {
   [[ -x $P/build/rl/mdpo ]] && return
   mkdir -p "$P/src"
-  local commit
-  commit=$(git -C "$repo" rev-parse HEAD)
-  git -C "$repo" archive HEAD | tar -x -C "$P/src"
-  echo "$commit" > "$P/src/COMMIT"
+  git -C "$repo" archive "$pinned" | tar -x -C "$P/src"
+  echo "$pinned" > "$P/src/COMMIT"
   cmake -S "$P/src" -B "$P/build" -DMDPO_NATIVE=ON -DMDPO_BUILD_TESTS=OFF -DMDPO_BUILD_BENCH=OFF \
-    -DMDPO_GIT_COMMIT="$commit" > "$P/build.log"
+    -DMDPO_GIT_COMMIT="$pinned" > "$P/build.log"
   cmake --build "$P/build" -j"$(nproc)" --target mdpo >> "$P/build.log"
-  echo "run_paper.sh: pinned $P/build/rl/mdpo at commit $commit"
+  echo "run_paper.sh: pinned $P/build/rl/mdpo at commit $pinned"
 }
 
+rows() { if [[ -f $1 ]]; then wc -l < "$1"; else echo 0; fi; }
+
 # copy_runs PREFIX OUT [FROM TO]: the small outputs (never a checkpoint) of each run folder
-# PREFIX*/ into OUT, a run named FROM* renamed TO*.
+# PREFIX*/ into OUT, a run named FROM* renamed TO*. A run that OUT holds further (kept from a
+# machine whose sweep folder is gone, and started again here) stays until this one passes it.
 copy_runs() {
   local run base
   for run in "$1"*/; do
     [[ -d $run ]] || continue  # no match: the pattern itself
     base=$(basename "$run")
     [[ $# -eq 4 && $base == "$3"* ]] && base=$4${base#"$3"}
+    if (($(rows "$run/progress.csv") < $(rows "$2/$base/progress.csv"))); then
+      echo "run_paper.sh: $2/$base is further than $run: kept"
+      continue
+    fi
     mkdir -p "$2/$base"
     for f in config.json progress.csv eval.csv; do
       if [[ -f $run/$f ]]; then cp "$run/$f" "$2/$base/"; fi
@@ -81,6 +97,9 @@ case ${1:-} in
     running && { echo "run_paper.sh: already running (process group $(cat "$P/pgid"))"; exit 0; }
     pin
     jobs=${2:-$(nproc)}
+    # The checkout's sweep driver (it runs the pinned binary and never touches the numbers):
+    # an older pinned source's would lack what came later (restore, settled failures).
+    cp "$repo/scripts/sweep" "$P/src/scripts/sweep"
     cd "$P/src"
     # Stage 1 to 300k, its figures, then stage 2 to the full budget, all in one process group.
     # setsid starts a new session, which a kernel with sched_autogroup gives a CPU share of its
@@ -94,6 +113,10 @@ case ${1:-} in
       wait_for=$HOME/mdpo-paper-auto/stage1_done
     fi
     if [[ $name == paper-1m ]]; then
+      # Runs finished on an earlier machine (committed) are not run again.
+      [[ -d $repo/examples/results/paper_1m/runs ]] &&
+        MDPO=$P/build/rl/mdpo scripts/sweep restore $sweep_file --dir "$P/sweep" \
+          --from "$repo/examples/results/paper_1m/runs" --commit "$pinned" >> "$P/run.log"
       MDPO=$P/build/rl/mdpo setsid nice -n 19 bash -c "
         echo 19 > /proc/self/autogroup 2> /dev/null || true
         scripts/sweep local $sweep_file --dir '$P/sweep' --jobs $jobs" >> "$P/run.log" 2>&1 &

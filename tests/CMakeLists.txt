@@ -95,6 +95,9 @@ add_test(NAME "sweep: --until pauses every run at a step, the next stage takes t
 add_test(NAME "sweep: a run failed with exit status 2 is settled, retried only with --retry-failed"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_failed.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_failed)
+add_test(NAME "sweep: restore takes runs finished elsewhere as finished, the rest run from step 0"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_restore.sh $<TARGET_FILE:mdpo>
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_restore)
 add_test(NAME "sweep: the bf16 learning check's table (examples/results/bf16/summary.py)"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_bf16_summary.sh
           ${CMAKE_CURRENT_BINARY_DIR}/bf16_summary)

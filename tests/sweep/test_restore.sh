@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# `sweep restore` takes runs that finished elsewhere (here: a first sweep's small outputs, as
+# committed results keep them) as finished in a new sweep folder, the way a new machine resumes
+# a sweep whose folder is gone: a restored run is not run again, a run that had not finished
+# runs from step 0, --commit leaves out another binary's runs, and a run of other settings is an
+# error that restores nothing.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+export MDPO=$1
+work=$2
+rm -rf "$work" && mkdir -p "$work"
+sweep() { "$root/scripts/sweep" "$@"; }
+fail() { echo "FAIL: $*"; exit 1; }
+cat > "$work/two.json" << 'JSON'
+{
+  "name": "two",
+  "algorithms": {"sac": ["--algo", "sac"]},
+  "envs": ["InvertedPendulum-v4"],
+  "seeds": [0, 1],
+  "args": ["--total-timesteps", "1500", "--learning-starts", "500", "--eval-freq", "500",
+           "--eval-episodes", "1", "--hidden", "16,16"]
+}
+JSON
+sweep local "$work/two.json" --dir "$work/first" --jobs 2 > "$work/first.log" 2>&1 ||
+  fail "first sweep: $(cat "$work/first.log")"
+# What a commit keeps: the small outputs; seed 1 as it was before it finished.
+kept=$work/kept
+for s in 0 1; do
+  mkdir -p "$kept/sac__InvertedPendulum-v4__seed$s"
+  cp "$work/first/runs/sac__InvertedPendulum-v4__seed$s/"{config.json,progress.csv,eval.csv} \
+    "$kept/sac__InvertedPendulum-v4__seed$s/"
+done
+for f in progress.csv eval.csv; do sed -i '$d' "$kept/sac__InvertedPendulum-v4__seed1/$f"; done
+commit=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['mdpo']['git_commit'])" \
+  "$kept/sac__InvertedPendulum-v4__seed0/config.json")
+
+d=$work/second
+sweep restore "$work/two.json" --dir "$d" --from "$kept" --commit "other$commit" > "$work/r0.log"
+grep -q "seed0: made by .* not restored" "$work/r0.log" || fail "--commit: $(cat "$work/r0.log")"
+[[ ! -e $d/runs/sac__InvertedPendulum-v4__seed0 ]] || fail "--commit restored another's run"
+sweep restore "$work/two.json" --dir "$d" --from "$kept" --commit "$commit" > "$work/r1.log"
+grep -q "1 runs restored" "$work/r1.log" || fail "restore: $(cat "$work/r1.log")"
+st=$(sweep status "$work/two.json" --dir "$d")
+grep -q "^ *0  finished  *1000 " <<< "$st" || fail "status: $st"
+grep -q "^ *1  new " <<< "$st" || fail "status: $st"
+for f in config.json progress.csv eval.csv; do
+  cmp -s "$kept/sac__InvertedPendulum-v4__seed0/$f" "$d/runs/sac__InvertedPendulum-v4__seed0/$f" ||
+    fail "$f not copied as it was"
+done
+sweep local "$work/two.json" --dir "$d" --jobs 2 > "$work/second.log" 2>&1 ||
+  fail "second sweep: $(cat "$work/second.log")"
+grep -q "1 of 2 runs already done; running 1" "$work/second.log" || fail "$(cat "$work/second.log")"
+[[ ! -e $d/logs/0.log ]] || fail "the restored run ran again"
+cmp -s "$work/first/runs/sac__InvertedPendulum-v4__seed1/eval.csv" \
+  "$d/runs/sac__InvertedPendulum-v4__seed1/eval.csv" || fail "seed 1 rerun differs from the first"
+# Again: nothing more to restore, the folders here are kept.
+sweep restore "$work/two.json" --dir "$d" --from "$kept" > "$work/r2.log"
+grep -q "0 runs restored; 2/2 finished" "$work/r2.log" || fail "again: $(cat "$work/r2.log")"
+
+# Settings that are not this sweep's: an error, nothing restored.
+sed -i 's/"seed": 0,/"seed": 7,/' "$kept/sac__InvertedPendulum-v4__seed0/config.json"
+sweep restore "$work/two.json" --dir "$work/third" --from "$kept" > "$work/r3.log" 2>&1 &&
+  fail "a run of seed 7 restored as seed 0"
+grep -q "sweep: .*seed0: seed 7, but this sweep's run has 0" "$work/r3.log" || fail "$(cat "$work/r3.log")"
+[[ ! -e $work/third/runs/sac__InvertedPendulum-v4__seed0 ]] || fail "restored on an error"
+echo "restore: finished runs taken, unfinished ones run, another commit's and other settings' not"
