@@ -33,7 +33,12 @@ bool fast_gemm() { return g_fast; }
 
 namespace {
 Precision g_precision = Precision::fp32;
-}
+// Not thread-local: a backward's products may run on the pool's threads (linear_pair).
+bool g_in_backward = false;
+}  // namespace
+
+detail::BackwardSweep::BackwardSweep() { g_in_backward = true; }
+detail::BackwardSweep::~BackwardSweep() { g_in_backward = false; }
 
 bool bf16_supported(std::string* why) {
   std::string reason;
@@ -54,7 +59,7 @@ bool bf16_supported(std::string* why) {
 
 void set_precision(Precision p) {
   std::string why;
-  if (p == Precision::bf16 && !bf16_supported(&why)) throw std::runtime_error(why);
+  if (p != Precision::fp32 && !bf16_supported(&why)) throw std::runtime_error(why);
   g_precision = p;
 }
 
@@ -178,7 +183,9 @@ bool detail::fast_gemm(float*, Index, const float*, Index, bool, const float*, I
 
 bool detail::runs_in_bf16(Index k, Index n) {
 #ifdef MDPO_HAVE_LIBXSMM
-  return g_precision == Precision::bf16 && bf16_pays(k, n);
+  return (g_precision == Precision::bf16 ||
+          (g_precision == Precision::bf16_backward && g_in_backward)) &&
+         bf16_pays(k, n);
 #else
   (void)k;
   (void)n;

@@ -15,7 +15,11 @@ namespace mdpo::ad {
 // 16 or more (all but the networks' output layers) take their inputs rounded to bfloat16 (8 bits
 // of mantissa, round to nearest even) and accumulate and return float, as PyTorch's autocast
 // does; everything else (weights, Adam, losses, elementwise ops, double tapes) stays as it is.
-enum class Precision { fp32, bf16 };
+// bf16_backward: only the products of a backward sweep (the gradients') take bf16 inputs; the
+// forward pass stays fp32, so the values (Q, log pi, the losses) are fp32's. Measured on a SAC
+// Walker2d checkpoint (bench/bf16_error): bf16's error in the critic's gradient comes from the
+// forward pass, 9-11% against 0.2% from the backward one.
+enum class Precision { fp32, bf16, bf16_backward };
 
 // Whether this CPU and build can run bf16 products at speed (libxsmm's kernels for AVX-512 BF16 or
 // AMX, detected at run time); if not, why not, in one line.
@@ -31,9 +35,18 @@ bool fast_gemm();
 
 namespace detail {
 
-// Whether a product of inner size k and n columns takes bf16 inputs (precision() is bf16 and
-// the product is large enough to gain from it).
+// Whether a product of inner size k and n columns takes bf16 inputs (precision() is bf16, or
+// bf16_backward inside a backward sweep, and the product is large enough to gain from it).
 bool runs_in_bf16(Index k, Index n);
+
+// Marks a tape's backward sweep while it lives (Tape::sweep), for bf16_backward.
+class BackwardSweep {
+ public:
+  BackwardSweep();
+  ~BackwardSweep();
+  BackwardSweep(const BackwardSweep&) = delete;
+  BackwardSweep& operator=(const BackwardSweep&) = delete;
+};
 
 // C (m x n, column-major, leading dimension ldc) = or += op(A) op(B), op(A) m x k. ta: A is stored
 // column-major k x m (op(A) = Aᵀ), else m x k; tb likewise for B. Returns false, having done

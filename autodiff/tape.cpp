@@ -1,5 +1,7 @@
 #include "autodiff/tape.hpp"
 
+#include "autodiff/gemm.hpp"
+
 #include <new>
 #include <stdexcept>
 
@@ -147,6 +149,7 @@ bool Tape<T>::start_backward(Var<T> y) {
 
 template <class T>
 void Tape<T>::sweep(int last) {
+  const detail::BackwardSweep marked;  // for Precision::bf16_backward
   for (int i = last; i >= 0; --i) {
     const Node<T>& n = node(i);
     if (n.backward && live_[static_cast<std::size_t>(i)]) n.backward(*this, n);

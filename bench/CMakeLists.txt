@@ -20,3 +20,7 @@ if(DNNL_LIB AND DNNL_INCLUDE AND XSMM_LIB AND XSMM_NOBLAS_LIB)
   target_link_libraries(bench_gemm PRIVATE mdpo::autodiff ${DNNL_LIB} ${XSMM_LIB} ${XSMM_NOBLAS_LIB}
     ${CMAKE_DL_LIBS} OpenMP::OpenMP_CXX pthread m)
 endif()
+
+# bf16's numerical error in a SAC update on a run's checkpoint (not a timing).
+add_executable(bf16_error bf16_error.cpp)
+target_link_libraries(bf16_error PRIVATE mdpo::rl)

@@ -79,17 +79,22 @@ void BM_MdpoAutoUpdateEigen(benchmark::State& state) {
   mdpo::ad::set_fast_gemm(true);
 }
 // The same in --precision bf16 (skipped on a CPU without AVX-512 BF16 or AMX).
-void run_bf16(benchmark::State& state, bool sac) {
+void run_bf16(benchmark::State& state, bool sac,
+              mdpo::ad::Precision p = mdpo::ad::Precision::bf16) {
   std::string why;
   if (!mdpo::ad::bf16_supported(&why)) {
     state.SkipWithError(why.c_str());
     return;
   }
-  mdpo::ad::set_precision(mdpo::ad::Precision::bf16);
+  mdpo::ad::set_precision(p);
   run_updates(state, sac);
   mdpo::ad::set_precision(mdpo::ad::Precision::fp32);
 }
 void BM_SacUpdateBf16(benchmark::State& state) { run_bf16(state, true); }
+// --precision bf16-backward: only the backward sweep's products in bf16.
+void BM_SacUpdateBf16Backward(benchmark::State& state) {
+  run_bf16(state, true, mdpo::ad::Precision::bf16_backward);
+}
 // The sized updates in bf16 (same args as BM_SacUpdateSized).
 void BM_SacUpdateSizedBf16(benchmark::State& state) {
   if (!mdpo::ad::bf16_supported()) {
@@ -296,6 +301,7 @@ BENCHMARK(BM_SacGemmRooflineEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond
 BENCHMARK(BM_SacUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacUpdateBf16Backward)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateSized)->Apply(sized_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateSizedBf16)->Apply(sized_args)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateSizedEigen)

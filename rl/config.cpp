@@ -47,7 +47,8 @@ constexpr Named<Bregman> kBregmans[] = {{Bregman::kKl, "kl"}, {Bregman::kTsallis
 constexpr Named<Preset> kPresets[] = {{Preset::kNone, "none"},
                                       {Preset::kMdpoAutoReleased, "mdpo-auto-released"}};
 constexpr Named<ad::Precision> kPrecisions[] = {{ad::Precision::fp32, "fp32"},
-                                                {ad::Precision::bf16, "bf16"}};
+                                                {ad::Precision::bf16, "bf16"},
+                                                {ad::Precision::bf16_backward, "bf16-backward"}};
 constexpr Named<LogStdBound> kLogStdBounds[] = {{LogStdBound::kClamp, "clamp"},
                                                 {LogStdBound::kTanh, "tanh"}};
 constexpr Named<bool> kBools[] = {{true, "true"}, {false, "false"}};
@@ -172,7 +173,8 @@ const std::vector<Flag>& flags() {
       MDPO_ENUM(precision, "precision",
                 "fp32, or bf16: matrix products take bfloat16 inputs and accumulate in float "
                 "(needs AVX-512 BF16 or AMX; measured to slow SAC's learning on Walker2d, "
-                "examples/results/bf16)",
+                "examples/results/bf16), or bf16-backward: only the gradients' products do "
+                "(not yet checked in learning)",
                 kPrecisions),
       MDPO_STR(run_dir, "run-dir", "output folder (default runs/{env}__{algo}__{seed}__{time})"),
       MDPO_INT(eval_freq, "eval-freq", "env steps between evaluations"),

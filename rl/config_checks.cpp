@@ -113,7 +113,7 @@ void finalize(TrainConfig& c) {
   require(c.checkpoint_freq > 0 && c.log_freq > 0,
           "--checkpoint-freq, --log-freq: must be positive");
   require(c.threads >= 1 && c.threads <= 1024, "--threads: must be in [1, 1024]");
-  if (c.precision == ad::Precision::bf16) {
+  if (c.precision != ad::Precision::fp32) {
     std::string why;
     require(ad::bf16_supported(&why), why);
   }

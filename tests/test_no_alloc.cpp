@@ -230,18 +230,21 @@ TEST_CASE(
   struct Case {
     bool sac;
     int threads;
-    bool bf16;
+    Precision precision;
   };
-  std::vector<Case> cases = {
-      {true, 1, false}, {false, 1, false}, {true, 2, false}, {false, 2, false}};
+  const Precision fp32 = Precision::fp32;
+  std::vector<Case> cases = {{true, 1, fp32}, {false, 1, fp32}, {true, 2, fp32}, {false, 2, fp32}};
   if (bf16_supported()) {
-    for (Case x : std::vector<Case>(cases)) cases.push_back({x.sac, x.threads, true});
+    for (Case x : std::vector<Case>(cases)) {
+      cases.push_back({x.sac, x.threads, Precision::bf16});
+      cases.push_back({x.sac, x.threads, Precision::bf16_backward});
+    }
   }
-  for (auto [sac, threads, bf16] : cases) {
+  for (auto [sac, threads, precision] : cases) {
     INFO(std::string(sac ? "SAC" : "MDPO-Auto")
-         << " on " << threads << " threads" << (bf16 ? ", bf16" : ""));
+         << " on " << threads << " threads, precision " << static_cast<int>(precision));
     set_threads(threads);
-    set_precision(bf16 ? Precision::bf16 : Precision::fp32);
+    set_precision(precision);
     c.old_policy_interval = 2;  // the pi_k copy is part of the measured steps
     std::unique_ptr<rl::Agent> agent = sac ? rl::make_sac(c, 1) : rl::make_mdpo(c, 1);
     rl::Batch<float> batch;

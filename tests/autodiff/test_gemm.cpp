@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
+#include "autodiff/autodiff.hpp"
 #include "autodiff/threads.hpp"
 
 namespace mdpo::ad {
@@ -184,6 +186,50 @@ TEST_CASE("product in bf16: inputs rounded to bfloat16, accumulated in float") {
     const MatD bound = std::ldexp(1.0, -8) * (ad.cwiseAbs() * bd.cwiseAbs()).array() + 1e-5;
     CHECK(((got.cast<double>() - exact).cwiseAbs().array() <= bound.array()).all());
   }
+}
+
+// One layer y = relu(x W + b) with loss sum(y .* r), in the given precision: the forward value,
+// W's gradient (x^T g, a backward product) and x's (g W^T, another).
+struct Layer {
+  MatF y, dw, dx;
+};
+Layer layer_step(Precision p) {
+  std::srand(7);  // the same operands in every call
+  const MatF x = MatF::Random(256, 23), r = MatF::Random(256, 256);
+  Param<float> w("w", 23, 256), b("b", 1, 256), xp("x", 256, 23);
+  w.value = MatF::Random(23, 256), b.value = MatF::Random(1, 256), xp.value = x;
+  set_precision(p);
+  Tape<float> t;
+  Var<float> y = linear_relu(t.param(xp), t.param(w), t.param(b));
+  const MatF y_value = y.value();
+  t.backward(sum(y * t.input(r)));
+  Layer out{y_value, w.grad, xp.grad};
+  // After the sweep a forward product is the plain precision's again.
+  Tape<float> t2;
+  const MatF again = linear_relu(t2.input(x), t2.param(w), t2.param(b)).value();
+  set_precision(Precision::fp32);
+  CHECK((again.array() == y_value.array()).all());
+  return out;
+}
+
+TEST_CASE("bf16-backward: the forward products are fp32's, the backward's are bf16's") {
+  std::string why;
+  if (!bf16_supported(&why)) {
+    CHECK_THROWS_WITH(set_precision(Precision::bf16_backward), why.c_str());
+    CHECK(precision() == Precision::fp32);
+    MESSAGE("bf16-backward not checked here: " << why);
+    return;
+  }
+  const Layer f = layer_step(Precision::fp32), h = layer_step(Precision::bf16),
+              mixed = layer_step(Precision::bf16_backward);
+  CHECK((mixed.y.array() == f.y.array()).all());  // the forward: fp32, bit for bit
+  CHECK((mixed.y.array() != h.y.array()).any());  // (which bf16 is not)
+  // The gradients: bf16 products of the same fp32 operands (the forward's values were fp32's
+  // here, so each product's inputs are the fp32 run's, rounded), and not fp32's own.
+  CHECK((mixed.dw.array() != f.dw.array()).any());
+  CHECK((mixed.dx.array() != f.dx.array()).any());
+  CHECK(rel_error(mixed.dw, f.dw.cast<double>()) < 1e-2);
+  CHECK(rel_error(mixed.dx, f.dx.cast<double>()) < 1e-2);
 }
 
 }  // namespace

@@ -122,7 +122,7 @@ TEST_CASE("train: on 2 threads too, two runs with the same seed write identical 
   fs::remove_all(b);
 }
 
-TEST_CASE("train: --precision bf16 runs are deterministic and differ from fp32 ones") {
+TEST_CASE("train: --precision bf16 and bf16-backward runs are deterministic, and differ") {
   std::string why;
   if (!ad::bf16_supported(&why)) {
     TrainConfig c = small("sac", temp_dir("bf16_refused"), 800);
@@ -133,18 +133,26 @@ TEST_CASE("train: --precision bf16 runs are deterministic and differ from fp32 o
   }
   for (int threads : {1, 2}) {
     INFO(threads, " threads");
-    const std::string a = temp_dir("bf16_a"), b = temp_dir("bf16_b"), f = temp_dir("bf16_f");
-    for (const std::string& dir : {a, b, f}) {
-      TrainConfig c = small("mdpo-auto", dir, 800);
-      c.threads = threads;
-      if (dir != f) c.precision = ad::Precision::bf16;
-      train(c, quiet);
+    std::vector<std::string> progress;  // fp32, bf16, bf16-backward
+    for (ad::Precision p :
+         {ad::Precision::fp32, ad::Precision::bf16, ad::Precision::bf16_backward}) {
+      INFO("precision ", static_cast<int>(p));
+      const std::string a = temp_dir("bf16_a"), b = temp_dir("bf16_b");
+      for (const std::string& dir : {a, b}) {
+        TrainConfig c = small("mdpo-auto", dir, 800);
+        c.threads = threads;
+        c.precision = p;
+        train(c, quiet);
+      }
+      progress.push_back(csv_without(a + "/progress.csv", 2));
+      CHECK(progress.back() == csv_without(b + "/progress.csv", 2));
+      CHECK(csv_without(a + "/eval.csv", 0) == csv_without(b + "/eval.csv", 0));
+      for (const std::string& dir : {a, b}) fs::remove_all(dir);
     }
-    const std::string pa = csv_without(a + "/progress.csv", 2);
-    CHECK(pa == csv_without(b + "/progress.csv", 2));
-    CHECK(csv_without(a + "/eval.csv", 0) == csv_without(b + "/eval.csv", 0));
-    CHECK(pa != csv_without(f + "/progress.csv", 2));  // the bf16 products did run
-    for (const std::string& dir : {a, b, f}) fs::remove_all(dir);
+    // The bf16 products did run, and bf16-backward's forward is not bf16's.
+    CHECK(progress[1] != progress[0]);
+    CHECK(progress[2] != progress[0]);
+    CHECK(progress[2] != progress[1]);
   }
 }
 
