@@ -10,6 +10,7 @@
 // (forward: bf16 in the forward pass's products only; backward: in the backward's only)
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -132,9 +133,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bf16_error: %s\n", why.c_str());
     return 2;
   }
-  const int batches = argc >= 3 ? std::stoi(argv[2]) : 20;
+  char* end = nullptr;
+  const long batches_arg = argc >= 3 ? std::strtol(argv[2], &end, 10) : 20;
+  if ((argc >= 3 && *end != '\0') || batches_arg < 2 || batches_arg > 100000) {
+    std::fprintf(stderr, "bf16_error: BATCHES must be an integer in [2, 100000], got '%s'\n",
+                 argv[2]);
+    return 2;
+  }
+  const int batches = static_cast<int>(batches_arg);
   try {
-    nn::TensorArchive a = nn::TensorArchive::load(std::string(argv[1]) + "/checkpoint.bin");
+    const std::string path = std::string(argv[1]) + "/checkpoint.bin";
+    nn::TensorArchive a = nn::TensorArchive::load(path);
+    if (!a.contains("log_alpha") || a.contains("log_lambda")) {
+      std::fprintf(stderr, "bf16_error: %s: not a SAC run's checkpoint (it takes SAC's losses)\n",
+                   path.c_str());
+      return 2;
+    }
     const auto [size, obs_dim] = a.shape("replay.obs");
     const Index act_dim = a.shape("replay.actions").second;
     rl::ReplayBuffer buffer(size + 1, obs_dim, act_dim);  // room for its next slot
