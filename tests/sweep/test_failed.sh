@@ -3,14 +3,8 @@
 # settled: the next call of the sweep reports it and does not run it again, --retry-failed does,
 # and the other runs are not held up by it. A stage counts as done without it.
 set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-export MDPO=$1
-work=$2
-rm -rf "$work" && mkdir -p "$work"
+source "$(dirname "$0")/common.sh" "$@"
 d=$work/sweep
-sweep() { "$root/scripts/sweep" "$@"; }
-fail() { echo "FAIL: $*"; exit 1; }
 cat > "$work/failing.json" << 'JSON'
 {
   "name": "failing",

@@ -5,13 +5,7 @@
 # runs from step 0, --commit leaves out another binary's runs, and a run of other settings is an
 # error that restores nothing.
 set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-export MDPO=$1
-work=$2
-rm -rf "$work" && mkdir -p "$work"
-sweep() { "$root/scripts/sweep" "$@"; }
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/common.sh" "$@"
 cat > "$work/two.json" << 'JSON'
 {
   "name": "two",

@@ -4,13 +4,8 @@
 # --until takes every run on to its end. An algorithm's own seeds replace the sweep's.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-export MDPO=$1
-work=$2
-rm -rf "$work" && mkdir -p "$work"
+source "$here/common.sh" "$@"
 d=$work/sweep
-sweep() { "$root/scripts/sweep" "$@"; }
-fail() { echo "FAIL: $*"; exit 1; }
 
 printf '%s' '{"algorithms": {"sac": {"flag": []}}, "envs": ["Hopper-v4"], "seeds": [0]}' > "$work/bad.json"
 out=$(sweep plan "$work/bad.json" --dir "$work/bad" 2>&1) && fail "a bad algorithm entry was accepted"
