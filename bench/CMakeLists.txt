@@ -24,3 +24,7 @@ endif()
 # bf16's numerical error in a SAC update on a run's checkpoint (not a timing).
 add_executable(bf16_error bf16_error.cpp)
 target_link_libraries(bf16_error PRIVATE mdpo::rl)
+
+# How far the policy moves in its next gradient steps from a run's checkpoint (not a timing).
+add_executable(policy_step policy_step.cpp)
+target_link_libraries(policy_step PRIVATE mdpo::rl)
