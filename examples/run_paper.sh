@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The paper's experiment (examples/sweeps/paper.json: SAC, MDPO-Tsallis, MDPO-Auto on
 # Walker2d-v4, seeds 0-4, plus the released preset, seeds 0-2; 1M steps), run in the background
-# across sessions, in two stages: every run reaches 300,000 steps before any goes past it.
+# across sessions. EXPERIMENT=paper (its first sweep) ran in two stages: every run reaches
+# 300,000 steps before any goes past it. The default, EXPERIMENT=paper-1m, is below.
 #
 #   examples/run_paper.sh start [JOBS]   pin a binary (first time), run the current stage
 #   examples/run_paper.sh pin            only pin the binary (build it now, run later)
 #   examples/run_paper.sh stop           SIGTERM: every run checkpoints; start resumes them
 #   examples/run_paper.sh pause|continue SIGSTOP / SIGCONT (around a benchmark)
 #   examples/run_paper.sh status         each run's state and step
-#   examples/run_paper.sh aggregate      figures and tables into examples/results/paper/
+#   examples/run_paper.sh aggregate      figures and tables into examples/results/<experiment>/
 #                                        (bf16: comparison.md and 300k/, against the fp32 runs)
 #
 # EXPERIMENT=bf16 runs examples/sweeps/bf16.json the same way instead (issue 13's learning check:
@@ -35,7 +36,7 @@
 # experiment), sweep/ (the runs, checkpoints included), run.log. The runs use nice 19.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-name=${EXPERIMENT:-paper}
+name=${EXPERIMENT:-paper-1m}
 case $name in
   paper | bf16 | paper-auto | tsallis-squash | paper-1m) ;;
   *)
