@@ -202,6 +202,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {  // an unknown env id, for one
     std::fprintf(stderr, "mdpo: %s\n", e.what());
     return 2;
+  } catch (const mdpo::rl::Diverged& e) {  // non-finite numbers: the same again from the checkpoint
+    std::fprintf(stderr, "mdpo: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mdpo: %s\n", e.what());
     return 1;

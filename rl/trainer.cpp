@@ -181,9 +181,9 @@ void Trainer::stop_if_not_finite(const UpdateMetrics& m) const {
                          {agent_->coef_name(), m.coef},
                          {"coefficient loss", m.coef_loss}}) {
     if (!std::isfinite(v)) {
-      throw std::runtime_error("step " + std::to_string(k_.step) + ": the " + name + " is " +
-                               (std::isnan(v) ? "nan" : "infinite") +
-                               "; stopped (the last checkpoint is intact)");
+      throw Diverged("step " + std::to_string(k_.step) + ": the " + name + " is " +
+                     (std::isnan(v) ? "nan" : "infinite") +
+                     "; stopped (the last checkpoint is intact)");
     }
   }
 }

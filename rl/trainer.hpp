@@ -3,6 +3,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,14 @@ struct TrainResult {
   bool paused = false;            // stopped at --pause-at after writing a checkpoint
   std::int64_t step = 0;          // the env step it stopped at
   int signal = 0;                 // which one
+};
+
+// A loss or coefficient turned NaN or infinite: the run stopped, its last checkpoint intact.
+// Deterministic (the same binary diverges the same way from the same checkpoint), so mdpo exits
+// with status 2, which scripts/sweep does not retry.
+class Diverged : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // c must have been through finalize(). Progress goes to `log`.

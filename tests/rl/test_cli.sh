@@ -58,6 +58,16 @@ grep -q '"total-timesteps: 300 -> 400"' "$run/config.json" || { echo "config.jso
 grep -q '"total-timesteps": 400' "$run/config.json" || { echo "config.json keeps the old budget"; fail=1; }
 rm -rf "$(dirname "$run")"
 
+# A diverged run (non-finite losses) exits 2 like bad input: scripts/sweep does not retry it.
+run=$(mktemp -d)/run
+err=$("$mdpo" train --algo sac --env InvertedPendulum-v4 --total-timesteps 1500 --learning-starts 100 \
+  --q-lr 1e30 --hidden 16,16 --batch-size 32 --eval-freq 500 --checkpoint-freq 500 \
+  --run-dir "$run" 2>&1 >/dev/null)
+status=$?
+[[ $status -eq 2 && $err =~ ^mdpo:\ step\ [0-9]+:\ the\ .*\ is\ (nan|infinite)\;\ stopped ]] ||
+  { echo "a diverged run: got status $status and [$err]"; fail=1; }
+rm -rf "$(dirname "$run")"
+
 "$mdpo" train --help | grep -q -- "--old-policy-interval V" || { echo "train --help lacks a flag"; fail=1; }
 [[ $fail -eq 0 ]] && echo "mdpo CLI: every bad input gave its one-line error"
 exit $fail

@@ -309,8 +309,8 @@ TEST_CASE("train: a loss that turns NaN or infinite stops the run at once, namin
   const std::string dir = temp_dir("diverge");
   TrainConfig c = small("sac", dir, 1500);
   c.q_lr = 1e30;  // the critics blow up within a few updates
-  CHECK_THROWS_WITH(train(c, quiet),
-                    doctest::Contains("; stopped (the last checkpoint is intact)"));
+  CHECK_THROWS_WITH_AS(train(c, quiet),
+                       doctest::Contains("; stopped (the last checkpoint is intact)"), Diverged);
   std::ifstream in(dir + "/progress.csv");
   const std::string csv((std::istreambuf_iterator<char>(in)), {});
   CHECK(csv.find(",nan,") == std::string::npos);  // it stopped before writing one

@@ -37,4 +37,25 @@ grep -q "nothing to submit" "$work/slurm.log" || fail "slurm submitted it: $(cat
 sweep local "$work/failing.json" --dir "$d" --jobs 2 --retry-failed > "$work/third.log" 2>&1 &&
   fail "exit 0"
 [[ $(runs_of "$broken") -eq 2 && $(runs_of "$good") -eq 1 ]] || fail "--retry-failed"
+# An older binary exits 1 where a run diverges (non-finite losses): its log's last line settles
+# it all the same.
+cat > "$work/old_mdpo" << 'SH'
+#!/usr/bin/env bash
+echo "mdpo: step 820173: the critic loss is infinite; stopped (the last checkpoint is intact)" >&2
+exit 1
+SH
+chmod +x "$work/old_mdpo"
+cat > "$work/one.json" << 'JSON'
+{"name": "one", "algorithms": {"sac": ["--algo", "sac"]}, "envs": ["Hopper-v4"], "seeds": [0]}
+JSON
+d=$work/old
+MDPO=$work/old_mdpo sweep local "$work/one.json" --dir "$d" --jobs 1 > "$work/old1.log" 2>&1 &&
+  fail "exit 0"
+[[ $(cat "$d/status/0") == 1 ]] || fail "old binary's status: $(cat "$d/status/0")"
+grep -q "^ *0  failed 2 " <<< "$(MDPO=$work/old_mdpo sweep status "$work/one.json" --dir "$d")" ||
+  fail "a diverged run of an older binary is not settled"
+MDPO=$work/old_mdpo sweep local "$work/one.json" --dir "$d" --jobs 1 > "$work/old2.log" 2>&1 &&
+  fail "exit 0"
+[[ $(runs_of 0) -eq 1 ]] || fail "the diverged run ran again"
 echo "failed run settled: reported, skipped, retried only with --retry-failed"
+
