@@ -166,6 +166,13 @@ case ${1:-} in
     elif [[ $name == paper-1m ]]; then
       out=$repo/examples/results/paper_1m
       copy_runs "$P/sweep/runs/" "$out/runs"
+      # A settled failure (a diverged run) is kept as one, with mdpo's last line: a new
+      # machine's restore settles it too instead of running it again to the same divergence.
+      MDPO=$P/build/rl/mdpo "$P/src/scripts/sweep" status "$P/src/$sweep_file" --dir "$P/sweep" |
+        while read -r i st code _ dir; do
+          [[ $st == failed && $code == 2 && -d $out/runs/$(basename "$dir") ]] || continue
+          tail -n 1 "$P/sweep/logs/$i.log" > "$out/runs/$(basename "$dir")/failed"
+        done
       "$repo/scripts/aggregate" "$out" --until $stage1 --out "$out/300k" \
         --budgets 100000,200000,300000
       "$repo/scripts/aggregate" "$out" --out "$out/1M" --budgets 100000,300000,500000,1000000

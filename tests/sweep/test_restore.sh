@@ -2,8 +2,9 @@
 # `sweep restore` takes runs that finished elsewhere (here: a first sweep's small outputs, as
 # committed results keep them) as finished in a new sweep folder, the way a new machine resumes
 # a sweep whose folder is gone: a restored run is not run again, a run that had not finished
-# runs from step 0, --commit leaves out another binary's runs, and a run of other settings is an
-# error that restores nothing.
+# runs from step 0, one that failed for good there (a file `failed`) is settled here, --commit
+# leaves out another binary's runs, and a run of other settings is an error that restores
+# nothing.
 set -euo pipefail
 source "$(dirname "$0")/common.sh" "$@"
 cat > "$work/two.json" << 'JSON'
@@ -51,6 +52,18 @@ cmp -s "$work/first/runs/sac__InvertedPendulum-v4__seed1/eval.csv" \
 # Again: nothing more to restore, the folders here are kept.
 sweep restore "$work/two.json" --dir "$d" --from "$kept" > "$work/r2.log"
 grep -q "0 runs restored; 2/2 finished" "$work/r2.log" || fail "again: $(cat "$work/r2.log")"
+
+# A run that failed there for good (diverged: its folder holds mdpo's last line) is settled here.
+echo "mdpo: step 900: the critic loss is infinite; stopped (the last checkpoint is intact)" \
+  > "$kept/sac__InvertedPendulum-v4__seed1/failed"
+d=$work/fourth
+sweep restore "$work/two.json" --dir "$d" --from "$kept" > "$work/r4.log"
+grep -q "seed1: failed (settled) in" "$work/r4.log" || fail "failed: $(cat "$work/r4.log")"
+grep -q "^ *1  failed 2 " <<< "$(sweep status "$work/two.json" --dir "$d")" || fail "not settled"
+sweep local "$work/two.json" --dir "$d" --jobs 2 > "$work/fourth.log" 2>&1 && fail "exit 0"
+grep -q "run 1 failed with exit status 2 .*not run again" "$work/fourth.log" ||
+  fail "the settled run: $(cat "$work/fourth.log")"
+[[ $(grep -c '^\$ ' "$d/logs/1.log") -eq 0 ]] || fail "the settled run ran"
 
 # Settings that are not this sweep's: an error, nothing restored.
 sed -i 's/"seed": 0,/"seed": 7,/' "$kept/sac__InvertedPendulum-v4__seed0/config.json"
