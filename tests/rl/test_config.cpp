@@ -147,7 +147,8 @@ TEST_CASE("config: every bad flag or value is one clear line") {
   CHECK(error_of({"--hidden", "256,,x"}) == "--hidden: expected an integer, got ''");
   CHECK(error_of({"--threads", "0"}) == "--threads: must be in [1, 1024]");
   CHECK(error_of({"--resume=maybe"}) == "--resume: expected one of true, false, got 'maybe'");
-  CHECK(error_of({"--precision", "fp16"}) == "--precision: expected one of fp32, bf16, bf16-backward, got 'fp16'");
+  CHECK(error_of({"--precision", "fp16"}) ==
+        "--precision: expected one of fp32, bf16, bf16-backward, got 'fp16'");
   // config.json could not hold these (found by tests/fuzz/fuzz_flags).
   CHECK(error_of({"--env", "Hoppe\xd2-v4"}) == "--env: not valid UTF-8");
   CHECK(error_of({"--run-dir", "runs/\xc0\xaf"}) == "--run-dir: not valid UTF-8");      // overlong
