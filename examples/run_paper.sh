@@ -14,9 +14,12 @@
 #
 # EXPERIMENT=bf16 runs examples/sweeps/bf16.json the same way instead (issue 13's learning check:
 # 300k steps, so its first stage is all of it), in $HOME/mdpo-bf16, results in
-# examples/results/bf16/; each experiment pins its own binary. EXPERIMENT=paper-auto runs
-# examples/sweeps/paper-auto.json: the paper's MDPO-Auto runs again with the floored q-log (the
-# project machine's first paper sweep, pinned before --log-type, ran them with the plain log);
+# examples/results/bf16/; each experiment pins its own binary. EXPERIMENT=bf16-backward runs
+# examples/sweeps/bf16-backward.json (its follow-up: SAC, seeds 0-4, 300k, bf16 inputs only in the
+# backward sweep's products) in $HOME/mdpo-bf16-backward, results beside bf16's.
+# EXPERIMENT=paper-auto runs examples/sweeps/paper-auto.json: the paper's MDPO-Auto runs again
+# with the floored q-log (the project machine's first paper sweep, pinned before --log-type, ran
+# them with the plain log);
 # its results go into examples/results/paper/ beside the paper sweep's (aggregate, below).
 # EXPERIMENT=tsallis-squash runs examples/sweeps/tsallis-squash.json (issue 12's ablation: the
 # paper's MDPO-Tsallis with the released code's squash term, --squash-eps 1e-6, 300k steps),
@@ -38,10 +41,10 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 name=${EXPERIMENT:-paper-1m}
 case $name in
-  paper | bf16 | paper-auto | tsallis-squash | paper-1m) ;;
+  paper | bf16 | bf16-backward | paper-auto | tsallis-squash | paper-1m) ;;
   *)
-    echo "run_paper.sh: EXPERIMENT must be paper, bf16, paper-auto, tsallis-squash or paper-1m," \
-      "got '$name'" >&2
+    echo "run_paper.sh: EXPERIMENT must be paper, bf16, bf16-backward, paper-auto," \
+      "tsallis-squash or paper-1m, got '$name'" >&2
     exit 2
     ;;
 esac
@@ -51,6 +54,7 @@ case $name in
   paper) pinned=f64b8989cd3accaa9414a6f7267d1c0716af3991 ;;
   paper-auto) pinned=b9735b95cbb579d598d6fc90c718e92ab01adfeb ;;
   bf16) pinned=a70cbf33e20ae376fd95c097d01fd4fa4ca8b5c9 ;;
+  bf16-backward) pinned=f4b214883940b6539440b448ef1b42b7ae1db009 ;;
   tsallis-squash) pinned=eea3a47acbfe13183c764c333966be3e15f0216a ;;
   paper-1m) pinned=bc34d17ddcd8526b1734c134012f3407b5b34e75 ;;
 esac
@@ -158,7 +162,7 @@ case ${1:-} in
   continue) running && kill -CONT -- "-$(cat "$P/pgid")" ;;
   status) MDPO=$P/build/rl/mdpo "$P/src/scripts/sweep" status "$P/src/$sweep_file" --dir "$P/sweep" ;;
   aggregate)
-    if [[ $name == bf16 ]]; then
+    if [[ $name == bf16 || $name == bf16-backward ]]; then
       out=$repo/examples/results/bf16
       copy_runs "$P/sweep/runs/" "$out/runs"
       # bf16 beside the paper sweep's fp32 runs of the same configs and seeds

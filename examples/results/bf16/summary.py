@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Issue 13's learning check: Walker2d-v4 SAC and MDPO-Auto, --precision bf16 against the paper
-sweep's fp32 runs of the same configs and seeds (at each budget, the seeds whose bf16 run reached
-it), at 100k, 200k and 300k env steps.
+"""Issue 13's learning check: Walker2d-v4 SAC and MDPO-Auto, --precision bf16 (and SAC with
+--precision bf16-backward) against the paper sweep's fp32 runs of the same configs and seeds (at
+each budget, the seeds whose low-precision run reached it), at 100k, 200k and 300k env steps.
 
   python3 examples/results/bf16/summary.py [--bf16 RUNS] [--fp32 RUNS] [--figure DIR]
 
@@ -21,10 +21,12 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
-# (fp32 runs, bf16 runs). The bf16 check's MDPO-Auto runs come from a binary before --log-type,
-# so they take the plain log: the paper sweep's first MDPO-Auto runs, which did too (committed as
-# mdpo-auto-plain-log), are their fp32 twins, not the floored q-log runs that replaced them.
-ALGOS = [("sac", "sac-bf16"), ("mdpo-auto-plain-log", "mdpo-auto-bf16")]
+# (fp32 runs, low-precision runs, precision). The bf16 check's MDPO-Auto runs come from a binary
+# before --log-type, so they take the plain log: the paper sweep's first MDPO-Auto runs, which did
+# too (committed as mdpo-auto-plain-log), are their fp32 twins, not the floored q-log runs that
+# replaced them.
+ALGOS = [("sac", "sac-bf16", "bf16"), ("mdpo-auto-plain-log", "mdpo-auto-bf16", "bf16"),
+         ("sac", "sac-bf16-backward", "bf16-backward")]
 BUDGETS = [100000, 200000, 300000]
 
 
@@ -77,12 +79,13 @@ def verdict(a, b):
 def figure(bf16, fp32, out):
     with tempfile.TemporaryDirectory() as tmp:
         os.makedirs(os.path.join(tmp, "runs"))
-        for algo, algo_bf16 in ALGOS:
+        for algo, algo_bf16, precision in ALGOS:
             for seed in twin_seeds(bf16, algo_bf16):
                 for src, tag in ((run_dir(fp32, algo, seed), "fp32"),
-                                 (run_dir(bf16, algo_bf16, seed), "bf16")):
-                    if os.path.exists(os.path.join(src, "eval.csv")):
-                        os.symlink(src, run_dir(os.path.join(tmp, "runs"), f"{algo}-{tag}", seed))
+                                 (run_dir(bf16, algo_bf16, seed), precision)):
+                    link = run_dir(os.path.join(tmp, "runs"), f"{algo}-{tag}", seed)
+                    if os.path.exists(os.path.join(src, "eval.csv")) and not os.path.exists(link):
+                        os.symlink(src, link)  # an fp32 run twins both of SAC's precisions
         subprocess.run([os.path.join(REPO, "scripts", "aggregate"), tmp, "--until", "300000",
                         "--out", out, "--budgets", ",".join(map(str, BUDGETS))], check=True,
                        stdout=subprocess.DEVNULL)  # it writes its own results.md
@@ -97,9 +100,10 @@ def main():
     for d in (a.bf16, a.fp32):
         if not os.path.isdir(d):
             sys.exit(f"summary.py: {d}: no such folder")
-    print("| algorithm | env steps | fp32 | bf16 | within each other's 95% interval |")
-    print("|---|---|---|---|---|")
-    for algo, algo_bf16 in ALGOS:
+    print("| algorithm | precision | env steps | fp32 | that precision |"
+          " within each other's 95% interval |")
+    print("|---|---|---|---|---|---|")
+    for algo, algo_bf16, precision in ALGOS:
         seeds = twin_seeds(a.bf16, algo_bf16)
         fp = [returns_at(run_dir(a.fp32, algo, s)) for s in seeds]
         bf = [returns_at(run_dir(a.bf16, algo_bf16, s)) for s in seeds]
@@ -108,7 +112,8 @@ def main():
             pairs = [(f, b) for f, b in zip(fp, bf) if budget in b]
             f_text, f = cell([f[budget] for f, _ in pairs if budget in f])
             b_text, b = cell([b[budget] for _, b in pairs])
-            print(f"| {algo} | {budget // 1000}k | {f_text} | {b_text} | {verdict(f, b)} |")
+            print(f"| {algo} | {precision} | {budget // 1000}k | {f_text} | {b_text} |"
+                  f" {verdict(f, b)} |")
     if a.figure:
         figure(a.bf16, a.fp32, a.figure)
 
