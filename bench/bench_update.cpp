@@ -19,13 +19,13 @@ using mdpo::ad::Index;
 using Mat = mdpo::ad::Matrix<float>;
 constexpr Index kObs = 17, kAct = 6, kHidden = 256, kBatch = 256;
 
-// A replay buffer of 100k random transitions of these sizes.
-mdpo::rl::ReplayBuffer filled_buffer(Index obs_dim, Index act_dim) {
-  mdpo::rl::ReplayBuffer buffer(100000, obs_dim, act_dim);
+// A full replay buffer of `size` random transitions (100k by default) of these sizes.
+mdpo::rl::ReplayBuffer filled_buffer(Index obs_dim, Index act_dim, Index size = 100000) {
+  mdpo::rl::ReplayBuffer buffer(size, obs_dim, act_dim);
   mdpo::nn::Rng rng(1);
   std::vector<double> obs(static_cast<std::size_t>(obs_dim)), next(obs.size());
   std::vector<float> act(static_cast<std::size_t>(act_dim));
-  for (int k = 0; k < 100000; ++k) {
+  for (Index k = 0; k < size; ++k) {
     for (double& o : obs) o = rng.normal();
     for (double& o : next) o = rng.normal();
     for (float& a : act) a = static_cast<float>(rng.uniform(-1, 1));
@@ -63,6 +63,18 @@ void BM_SacUpdateSizedEigen(benchmark::State& state) {
   mdpo::ad::set_fast_gemm(false);
   BM_SacUpdateSized(state);
   mdpo::ad::set_fast_gemm(true);
+}
+
+// One batch of 256 from a full buffer of Walker2d's sizes, of arg transitions: at 1M (the paper's
+// runs from 1M steps on: 150 MB) every row misses the cache.
+void BM_ReplaySample(benchmark::State& state) {
+  const mdpo::rl::ReplayBuffer buffer = filled_buffer(kObs, kAct, state.range(0));
+  mdpo::nn::Rng rng(2);
+  mdpo::rl::Batch<float> batch;
+  for (auto _ : state) {
+    buffer.sample(rng, kBatch, false, batch);
+    benchmark::DoNotOptimize(batch.obs.data());
+  }
 }
 
 void BM_SacUpdate(benchmark::State& state) { run_updates(state, true); }
@@ -298,6 +310,7 @@ void sized_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_SacGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacGemmRooflineBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacGemmRooflineEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReplaySample)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SacUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);

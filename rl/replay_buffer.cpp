@@ -38,8 +38,23 @@ void ReplayBuffer::sample(nn::Rng& rng, Index batch, bool timeout_terminal,
     out.rewards.resize(batch, 1);
     out.terminated.resize(batch, 1);
   }
+  // Every row first, each prefetched, then the copies: in a big buffer every row misses the
+  // cache, and the misses then overlap instead of stalling one copy after another (measured:
+  // bench_update's BM_ReplaySample, bench/RESULTS.md). The same draws in the same order.
+  out.rows.resize(static_cast<std::size_t>(batch));  // allocates only on a new batch size
   for (Index i = 0; i < batch; ++i) {
     const Index k = static_cast<Index>(rng.below(static_cast<std::uint64_t>(size_)));
+    out.rows[static_cast<std::size_t>(i)] = k;
+    for (const Rows* m : {&obs_, &next_obs_, &actions_}) {
+      __builtin_prefetch(m->row(k).data());
+      __builtin_prefetch(m->row(k).data() + m->cols() - 1);  // a row may straddle two lines
+    }
+    for (const Matrix<float>* m : {&rewards_, &terminated_, &truncated_}) {
+      __builtin_prefetch(m->data() + k);
+    }
+  }
+  for (Index i = 0; i < batch; ++i) {
+    const Index k = out.rows[static_cast<std::size_t>(i)];
     out.obs.row(i) = obs_.row(k);
     out.next_obs.row(i) = next_obs_.row(k);
     out.actions.row(i) = actions_.row(k);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "autodiff/tensor.hpp"
 #include "nn/archive.hpp"
@@ -20,6 +21,7 @@ using ad::Matrix;
 template <class T>
 struct Batch {
   Matrix<T> obs, actions, rewards, next_obs, terminated;
+  std::vector<Index> rows;  // the buffer's rows they came from, in order
   Index size() const { return obs.rows(); }
 };
 

@@ -23,10 +23,14 @@ TEST_CASE("replay: stores transitions, overwrites the oldest when full") {
   Batch<float> batch;
   std::set<int> seen;
   for (int i = 0; i < 50; ++i) {
+    nn::Rng draws = rng;  // sample takes one draw per row, in the batch's order
     b.sample(rng, 8, false, batch);
+    REQUIRE(batch.rows.size() == 8);
     for (Index r = 0; r < 8; ++r) {
       const int k = static_cast<int>(batch.obs(r, 0));
       seen.insert(k);
+      CHECK(batch.rows[static_cast<std::size_t>(r)] == static_cast<Index>(draws.below(4)));
+      CHECK(batch.rows[static_cast<std::size_t>(r)] == k % 4);  // k went into row k mod 4
       CHECK(batch.obs(r, 1) == -k);
       CHECK(batch.next_obs(r, 0) == k + 0.5f);  // the true next observation
       CHECK(batch.actions(r, 0) == doctest::Approx(k / 100.0));
