@@ -65,8 +65,8 @@ void BM_SacUpdateSizedEigen(benchmark::State& state) {
   mdpo::ad::set_fast_gemm(true);
 }
 
-// One batch of 256 from a full buffer of Walker2d's sizes, of arg transitions: at 1M (the paper's
-// runs from 1M steps on: 150 MB) every row misses the cache.
+// One batch of 256 from a full buffer of Walker2d's sizes, of arg transitions: at 1M (172 MB, a
+// paper run's buffer at its end) every row misses the cache.
 void BM_ReplaySample(benchmark::State& state) {
   const mdpo::rl::ReplayBuffer buffer = filled_buffer(kObs, kAct, state.range(0));
   mdpo::nn::Rng rng(2);

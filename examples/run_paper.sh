@@ -19,8 +19,8 @@
 # backward sweep's products) in $HOME/mdpo-bf16-backward, results beside bf16's.
 # EXPERIMENT=paper-auto runs examples/sweeps/paper-auto.json: the paper's MDPO-Auto runs again
 # with the floored q-log (the project machine's first paper sweep, pinned before --log-type, ran
-# them with the plain log);
-# its results go into examples/results/paper/ beside the paper sweep's (aggregate, below).
+# them with the plain log); its results go into examples/results/paper/ beside the paper
+# sweep's (aggregate, below).
 # EXPERIMENT=tsallis-squash runs examples/sweeps/tsallis-squash.json (issue 12's ablation: the
 # paper's MDPO-Tsallis with the released code's squash term, --squash-eps 1e-6, 300k steps),
 # results in examples/results/tsallis_squash/ beside the paper sweep's MDPO-Tsallis to 300k.

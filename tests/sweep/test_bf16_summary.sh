@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # examples/results/bf16/summary.py on made-up runs: the mean ± 95% interval per precision (bf16,
-# and SAC's bf16-backward against the same fp32 runs) and budget, "yes" where each mean lies inside the other's interval, "**no**" where the intervals
-# are apart, "–" where a precision has too few seeds; a missing folder is a one-line error.
+# and SAC's bf16-backward against the same fp32 runs) and budget, "yes" where each mean lies
+# inside the other's interval, "**no**" where the intervals are apart, "–" where a precision has
+# too few seeds; a missing folder is a one-line error.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
