@@ -105,6 +105,9 @@ case ${1:-} in
     # The checkout's sweep driver (it runs the pinned binary and never touches the numbers):
     # an older pinned source's would lack what came later (restore, settled failures).
     cp "$repo/scripts/sweep" "$P/src/scripts/sweep"
+    # The checkout's sweep file too: it names the runs (a run added later, e.g. bf16-backward's
+    # MDPO-Auto, joins the experiment); the runs it had keep their places and settings.
+    cp "$repo/$sweep_file" "$P/src/$sweep_file"
     cd "$P/src"
     # Stage 1 to 300k, its figures, then stage 2 to the full budget, all in one process group.
     # setsid starts a new session, which a kernel with sched_autogroup gives a CPU share of its

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # examples/results/bf16/summary.py on made-up runs: the mean ± 95% interval per precision (bf16,
-# and SAC's bf16-backward against the same fp32 runs) and budget, "yes" where each mean lies
+# and bf16-backward against the same fp32 runs) and budget, "yes" where each mean lies
 # inside the other's interval, "**no**" where the intervals are apart, "–" where a precision has
 # too few seeds; a missing folder is a one-line error.
 set -euo pipefail
@@ -28,6 +28,9 @@ run "$work/fp32" mdpo-auto-plain-log 1 550 650 750; run "$work/bf16" mdpo-auto-b
 run "$work/fp32" mdpo-auto-plain-log 2 600 700 800
 # SAC bf16-backward: seeds 0 and 1 only, so beside fp32's seeds 0 and 1 (means 450 and 460).
 run "$work/bf16" sac-bf16-backward 0 420 1020 2020; run "$work/bf16" sac-bf16-backward 1 500 1200 2200
+# MDPO-Auto bf16-backward twins the floored runs (mdpo-auto), not the plain-log ones: 800 apart.
+run "$work/fp32" mdpo-auto 0 300 400 500; run "$work/bf16" mdpo-auto-bf16-backward 0 1100 1200 1300
+run "$work/fp32" mdpo-auto 1 350 450 550; run "$work/bf16" mdpo-auto-bf16-backward 1 1150 1250 1350
 mkdir -p "$work/bf16/mdpo-auto-bf16__Walker2d-v4__seed2"
 printf 'env_step,return_mean,return_std\n100000,2600,0\n200000,2700,0\n' \
   > "$work/bf16/mdpo-auto-bf16__Walker2d-v4__seed2/eval.csv"
@@ -42,6 +45,8 @@ grep -qF '| mdpo-auto-plain-log | bf16 | 300k | 725 ± 49 (n = 2) | 2725 ± 49 (
   fail "mdpo-auto 300k (n = 2)"
 grep -qF '| sac | bf16-backward | 100k | 450 ± 98 (n = 2) | 460 ± 78 (n = 2) | yes |' <<< "$out" ||
   fail "sac bf16-backward 100k"
+grep -qF '| mdpo-auto | bf16-backward | 300k | 525 ± 49 (n = 2) | 1325 ± 49 (n = 2) | **no** |' \
+  <<< "$out" || fail "mdpo-auto bf16-backward 300k"
 
 # One bf16 seed only: its fp32 twin alone beside it, no interval, no verdict.
 rm -rf "$work/bf16"/sac-bf16__Walker2d-v4__seed{1,2}

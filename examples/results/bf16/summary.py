@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Issue 13's learning check: Walker2d-v4 SAC and MDPO-Auto, --precision bf16 (and SAC with
---precision bf16-backward) against the paper sweep's fp32 runs of the same configs and seeds (at
-each budget, the seeds whose low-precision run reached it), at 100k, 200k and 300k env steps.
+"""Issue 13's learning check: Walker2d-v4 SAC and MDPO-Auto, --precision bf16 and bf16-backward,
+against the paper sweep's fp32 runs of the same configs and seeds (at each budget, the seeds
+whose low-precision run reached it), at 100k, 200k and 300k env steps.
 
   python3 examples/results/bf16/summary.py [--bf16 RUNS] [--fp32 RUNS] [--figure DIR]
 
@@ -25,8 +25,11 @@ REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 # before --log-type, so they take the plain log: the paper sweep's first MDPO-Auto runs, which did
 # too (committed as mdpo-auto-plain-log), are their fp32 twins, not the floored q-log runs that
 # replaced them.
+# The bf16-backward check's MDPO-Auto runs (a later binary) take the floored q-log, as paper-auto's
+# runs, committed as mdpo-auto, did.
 ALGOS = [("sac", "sac-bf16", "bf16"), ("mdpo-auto-plain-log", "mdpo-auto-bf16", "bf16"),
-         ("sac", "sac-bf16-backward", "bf16-backward")]
+         ("sac", "sac-bf16-backward", "bf16-backward"),
+         ("mdpo-auto", "mdpo-auto-bf16-backward", "bf16-backward")]
 BUDGETS = [100000, 200000, 300000]
 
 
