@@ -55,6 +55,7 @@ constexpr Named<bool> kBools[] = {{true, "true"}, {false, "false"}};
 constexpr Named<CoefLossForm> kCoefLosses[] = {{CoefLossForm::kLog, "log"},
                                                {CoefLossForm::kDirect, "direct"}};
 constexpr Named<LogType> kLogTypes[] = {{LogType::kQLog, "q-log"}, {LogType::kLog, "log"}};
+constexpr Named<bool> kExplorations[] = {{false, "stochastic"}, {true, "deterministic"}};
 
 template <class E, std::size_t N>
 const char* name_in(const Named<E> (&names)[N], E e) {
@@ -167,14 +168,39 @@ const std::vector<Flag>& flags() {
       MDPO_NUM(policy_reg, "policy-reg",
                "MDPO's weight of the regularizer mean(mu^2) + mean(log_std^2) in the policy loss "
                "(the released code's 1e-3; 0: none)"),
+      {"old-term-scale",
+       "MDPO's factor on the old-policy term (lambda - c) l_q(pi_k): q (Eq. 7) or a number (the "
+       "released MDPO-Auto code's 2, with --log-type log)",
+       [](TrainConfig& c, const std::string& v) {
+         c.old_term_scale = -1;  // q
+         if (v == "q") return;
+         c.old_term_scale = to_double("old-term-scale", v);
+         if (!(c.old_term_scale >= 0)) bad_value("old-term-scale", "q or a non-negative number", v);
+       },
+       [](const TrainConfig& c) {
+         return c.old_term_scale < 0 ? std::string("q") : fmt(c.old_term_scale);
+       },
+       false, true, true},
+      MDPO_ENUM(deterministic_exploration, "exploration",
+                "actions after the warm-up: stochastic (sampled from pi) or deterministic "
+                "(tanh(mu): the released MDPO and MDPO-Auto code's)",
+                kExplorations),
+      MDPO_ENUM(timeout_terminal, "timeout-terminal",
+                "true: a time-limit truncation counts as terminal (plain SB2 buffers, as in the "
+                "released MDPO-Auto code); false: bootstrapped",
+                kBools),
       MDPO_ENUM(preset, "preset",
-                "none, or mdpo-auto-released (the released MDPO-Auto code's settings)", kPresets),
+                "none, or mdpo-auto-released (the released MDPO-Auto code's settings: "
+                "--algo mdpo-auto --lambda auto:1 --old-policy-interval 1 --bregman-step 0.4 "
+                "--bregman kl --log-type log --old-term-scale 2 --exploration deterministic "
+                "--timeout-terminal true)",
+                kPresets),
       MDPO_INT(threads, "threads", "threads of the gradient step's matrix products"),
       MDPO_ENUM(precision, "precision",
                 "fp32, or bf16: matrix products take bfloat16 inputs and accumulate in float "
                 "(needs AVX-512 BF16 or AMX; measured to slow SAC's learning on Walker2d, "
                 "examples/results/bf16), or bf16-backward: only the gradients' products do "
-                "(not yet checked in learning)",
+                "(SAC on Walker2d learns as in fp32, examples/results/bf16)",
                 kPrecisions),
       MDPO_STR(run_dir, "run-dir", "output folder (default runs/{env}__{algo}__{seed}__{time})"),
       MDPO_INT(eval_freq, "eval-freq", "env steps between evaluations"),

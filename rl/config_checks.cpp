@@ -138,9 +138,10 @@ void finalize(TrainConfig& c) {
       !sac || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
                c.bregman_step == defaults.bregman_step &&
                c.old_policy_interval == defaults.old_policy_interval &&
-               c.policy_reg == defaults.policy_reg && c.log_type == defaults.log_type),
-      "--bregman, --tsallis-q, --bregman-step, --old-policy-interval, --policy-reg, --log-type: "
-      "MDPO's settings, not SAC's");
+               c.policy_reg == defaults.policy_reg && c.log_type == defaults.log_type &&
+               c.old_term_scale == defaults.old_term_scale),
+      "--bregman, --tsallis-q, --bregman-step, --old-policy-interval, --policy-reg, --log-type, "
+      "--old-term-scale: MDPO's settings, not SAC's");
   require(c.log_type == LogType::kQLog || c.bregman == Bregman::kKl,
           "--log-type log: is the plain log-density, for --bregman kl only (tsallis needs q-log)");
   require(c.policy_reg >= 0, "--policy-reg: must not be negative");
@@ -164,6 +165,8 @@ void finalize(TrainConfig& c) {
     preset_sets(c.bregman_step == 0.4, "bregman-step", "0.4");
     preset_sets(c.bregman == Bregman::kKl && c.tsallis_q == defaults.tsallis_q, "bregman", "kl");
     preset_sets(c.log_type == defaults.log_type || c.log_type == LogType::kLog, "log-type", "log");
+    preset_sets(c.old_term_scale == defaults.old_term_scale || c.old_term_scale == 2.0,
+                "old-term-scale", "2");
     c.old_policy_interval = 1;           // --sgd_steps=1: pi_k is re-copied after every step
     c.bregman_step = 0.4;                // --klcoeff=0.4
     c.bregman = Bregman::kKl;            // log_type = "log": Shannon log-probabilities...

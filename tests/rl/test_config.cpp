@@ -84,6 +84,37 @@ TEST_CASE("config: the released-code preset") {
         "--preset mdpo-auto-released: needs --algo mdpo-auto");
 }
 
+TEST_CASE("config: the preset's settings are flags too: spelled out, they make the same run") {
+  const TrainConfig preset = parse({"--preset", "mdpo-auto-released"});
+  TrainConfig spelled =
+      parse({"--lambda", "auto:1", "--old-policy-interval", "1", "--bregman-step", "0.4",
+             "--bregman", "kl", "--log-type", "log", "--old-term-scale", "2", "--exploration",
+             "deterministic", "--timeout-terminal", "true"});
+  CHECK(agent_config(spelled, 17, 6).coef_init == agent_config(preset, 17, 6).coef_init);
+  // Named otherwise, the same: the preset's lambda "auto" starts at 1 too.
+  spelled.preset = Preset::kMdpoAutoReleased;
+  spelled.lambda_ = preset.lambda_;
+  CHECK(config_json(spelled) == config_json(preset));
+  // One setting changed, e.g. the ablation's stochastic exploration: only it differs.
+  const TrainConfig stochastic =
+      parse({"--lambda", "auto:1", "--old-policy-interval", "1", "--log-type", "log",
+             "--old-term-scale", "2", "--timeout-terminal", "true"});
+  CHECK_FALSE(stochastic.deterministic_exploration);
+  CHECK(stochastic.timeout_terminal);
+  CHECK(agent_config(stochastic, 17, 6).old_term_scale == 2.0);
+  CHECK(agent_config(parse({}), 17, 6).old_term_scale == 1.0);  // q of KL
+  CHECK(agent_config(parse({"--algo", "mdpo", "--bregman", "tsallis", "--old-term-scale", "q"}), 17,
+                     6)
+            .old_term_scale == 2.0);  // q = --tsallis-q's default, 2
+  CHECK(error_of({"--old-term-scale", "-1"}) ==
+        "--old-term-scale: expected q or a non-negative number, got '-1'");
+  CHECK(error_of({"--exploration", "noisy"}).find("--exploration") == 0);
+  CHECK(error_of({"--preset", "mdpo-auto-released", "--old-term-scale", "1"}) ==
+        "--preset mdpo-auto-released sets --old-term-scale 2; drop the other value given");
+  CHECK(error_of({"--algo", "sac", "--old-term-scale", "2"}).find("not SAC's") !=
+        std::string::npos);
+}
+
 TEST_CASE("config: --log-type, and the runs written before it resume as they began") {
   CHECK(agent_config(parse({"--log-type", "log"}), 17, 6).log_type == LogType::kLog);
   CHECK(error_of({"--algo", "mdpo", "--bregman", "tsallis", "--log-type", "log"}) ==

@@ -37,33 +37,36 @@ std::string csv_without(const std::string& path, int drop) {
   return out;
 }
 
-TrainConfig small(const std::string& algo, const std::string& dir, std::int64_t total) {
-  TrainConfig c = parse_train_args({"--algo",
-                                    algo,
-                                    "--env",
-                                    "InvertedPendulum-v4",
-                                    "--total-timesteps",
-                                    std::to_string(total),
-                                    "--learning-starts",
-                                    "300",
-                                    "--eval-freq",
-                                    "400",
-                                    "--eval-episodes",
-                                    "2",
-                                    "--log-freq",
-                                    "200",
-                                    "--checkpoint-freq",
-                                    "700",
-                                    "--hidden",
-                                    "32,32",
-                                    "--batch-size",
-                                    "64",
-                                    "--buffer-size",
-                                    "5000",
-                                    "--seed",
-                                    "3",
-                                    "--run-dir",
-                                    dir});
+TrainConfig small(const std::string& algo, const std::string& dir, std::int64_t total,
+                  const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {"--algo",
+                                   algo,
+                                   "--env",
+                                   "InvertedPendulum-v4",
+                                   "--total-timesteps",
+                                   std::to_string(total),
+                                   "--learning-starts",
+                                   "300",
+                                   "--eval-freq",
+                                   "400",
+                                   "--eval-episodes",
+                                   "2",
+                                   "--log-freq",
+                                   "200",
+                                   "--checkpoint-freq",
+                                   "700",
+                                   "--hidden",
+                                   "32,32",
+                                   "--batch-size",
+                                   "64",
+                                   "--buffer-size",
+                                   "5000",
+                                   "--seed",
+                                   "3",
+                                   "--run-dir",
+                                   dir};
+  args.insert(args.end(), extra.begin(), extra.end());
+  TrainConfig c = parse_train_args(args);
   finalize(c);
   return c;
 }
@@ -154,6 +157,30 @@ TEST_CASE("train: --precision bf16 and bf16-backward runs are deterministic, and
     CHECK(progress[2] != progress[0]);
     CHECK(progress[2] != progress[1]);
   }
+}
+
+TEST_CASE("train: the released preset's settings spelled out as flags make the same run") {
+  // clang-format off
+  const std::vector<std::string> spelled = {
+      "--lambda", "auto:1", "--old-policy-interval", "1", "--bregman-step", "0.4",
+      "--log-type", "log", "--old-term-scale", "2", "--timeout-terminal", "true", "--exploration"};
+  // clang-format on
+  std::vector<std::string> progress;  // preset, spelled out, spelled out but stochastic
+  for (const char* exploration : {"", "deterministic", "stochastic"}) {
+    INFO(exploration);
+    const std::string d = temp_dir("preset");
+    std::vector<std::string> extra = {"--preset", "mdpo-auto-released"};
+    if (*exploration) {
+      extra = spelled;
+      extra.push_back(exploration);
+    }
+    train(small("mdpo-auto", d, 1200, extra), quiet);
+    progress.push_back(csv_without(d + "/progress.csv", 2) + csv_without(d + "/eval.csv", 0));
+    fs::remove_all(d);
+  }
+  CHECK(progress[0].size() > 300);
+  CHECK(progress[1] == progress[0]);
+  CHECK(progress[2] != progress[0]);
 }
 
 TEST_CASE("train: --stop-at-return ends the run, finished, at the first evaluation reaching it") {
