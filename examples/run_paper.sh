@@ -24,6 +24,10 @@
 # EXPERIMENT=tsallis-squash runs examples/sweeps/tsallis-squash.json (issue 12's ablation: the
 # paper's MDPO-Tsallis with the released code's squash term, --squash-eps 1e-6, 300k steps),
 # results in examples/results/tsallis_squash/ beside the paper sweep's MDPO-Tsallis to 300k.
+# EXPERIMENT=released-stochastic runs examples/sweeps/released-stochastic.json (issue 12's ablation
+# of the released preset's flat return: its settings spelled out as flags, --exploration
+# stochastic instead of its deterministic tanh(mu); seeds 0-2, 300k), results in
+# examples/results/released_stochastic/ beside the paper sweep's released-preset runs to 300k.
 # EXPERIMENT=paper-1m runs examples/sweeps/paper.json again, on a binary of today's source (its
 # products in libxsmm, ~1.3x faster than the first sweep's Eigen; MDPO-Auto floored by default),
 # straight to 1M with no stage: stage 1 was done and committed by the first sweep, and the
@@ -41,10 +45,10 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 name=${EXPERIMENT:-paper-1m}
 case $name in
-  paper | bf16 | bf16-backward | paper-auto | tsallis-squash | paper-1m) ;;
+  paper | bf16 | bf16-backward | paper-auto | tsallis-squash | released-stochastic | paper-1m) ;;
   *)
     echo "run_paper.sh: EXPERIMENT must be paper, bf16, bf16-backward, paper-auto," \
-      "tsallis-squash or paper-1m, got '$name'" >&2
+      "tsallis-squash, released-stochastic or paper-1m, got '$name'" >&2
     exit 2
     ;;
 esac
@@ -56,6 +60,7 @@ case $name in
   bf16) pinned=a70cbf33e20ae376fd95c097d01fd4fa4ca8b5c9 ;;
   bf16-backward) pinned=f4b214883940b6539440b448ef1b42b7ae1db009 ;;
   tsallis-squash) pinned=eea3a47acbfe13183c764c333966be3e15f0216a ;;
+  released-stochastic) pinned=9ccba69315c6291fd7904c701e5c6230d384c1c1 ;;
   paper-1m) pinned=bc34d17ddcd8526b1734c134012f3407b5b34e75 ;;
 esac
 stage1=300000
@@ -183,6 +188,12 @@ case ${1:-} in
       "$repo/scripts/aggregate" "$out" --until $stage1 --out "$out/300k" \
         --budgets 100000,200000,300000
       "$repo/scripts/aggregate" "$out" --out "$out/1M" --budgets 100000,300000,500000,1000000
+    elif [[ $name == released-stochastic ]]; then
+      out=$repo/examples/results/released_stochastic
+      copy_runs "$P/sweep/runs/" "$out/runs"
+      # the paper sweep's released-preset runs (deterministic exploration), the same seeds
+      copy_runs "$repo/examples/results/paper/runs/mdpo-auto-released__" "$out/runs"
+      "$repo/scripts/aggregate" "$out" --until $stage1 --out "$out" --budgets 100000,200000,300000
     elif [[ $name == tsallis-squash ]]; then
       out=$repo/examples/results/tsallis_squash
       copy_runs "$P/sweep/runs/" "$out/runs"
