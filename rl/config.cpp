@@ -353,7 +353,10 @@ TrainConfig parse_train_args(const std::vector<std::string>& args) {
     }
   }
   if (config_given) apply_config_file(config_file, c);
-  for (const auto& [name, value] : given) find_flag(name).set(c, value);
+  for (const auto& [name, value] : given) {
+    find_flag(name).set(c, value);
+    c.given.push_back(name);
+  }
   return c;
 }
 

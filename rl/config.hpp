@@ -76,6 +76,8 @@ struct TrainConfig {
   bool deterministic_exploration = false;
   bool timeout_terminal = false;
   double old_term_scale = -1;  // < 0: equal to the q of the q-logarithm
+  // The flags and config keys given (not saved): a preset refuses those that ask otherwise.
+  std::vector<std::string> given;
   // Settings changed when the run was resumed ("key: old -> new"), kept in config.json.
   std::vector<std::string> resume_changes;
   bool config_changed = false;  // this resume changed a setting: config.json is rewritten

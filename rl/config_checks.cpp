@@ -155,25 +155,23 @@ void finalize(TrainConfig& c) {
   }
   if (c.preset == Preset::kMdpoAutoReleased) {
     require(c.algo == Algo::kMdpoAuto, "--preset mdpo-auto-released: needs --algo mdpo-auto");
-    // The preset decides these: a flag that asks otherwise is refused, not overridden.
-    auto preset_sets = [&](bool keeps, const char* flag, const char* value) {
-      require(keeps, std::string("--preset mdpo-auto-released sets --") + flag + " " + value +
-                         "; drop the other value given");
-    };
-    preset_sets(c.old_policy_interval == defaults.old_policy_interval || c.old_policy_interval == 1,
-                "old-policy-interval", "1");
-    preset_sets(c.bregman_step == 0.4, "bregman-step", "0.4");
-    preset_sets(c.bregman == Bregman::kKl && c.tsallis_q == defaults.tsallis_q, "bregman", "kl");
-    preset_sets(c.log_type == defaults.log_type || c.log_type == LogType::kLog, "log-type", "log");
-    preset_sets(c.old_term_scale == defaults.old_term_scale || c.old_term_scale == 2.0,
-                "old-term-scale", "2");
-    c.old_policy_interval = 1;           // --sgd_steps=1: pi_k is re-copied after every step
-    c.bregman_step = 0.4;                // --klcoeff=0.4
-    c.bregman = Bregman::kKl;            // log_type = "log": Shannon log-probabilities...
-    c.log_type = LogType::kLog;          // ...plain, without the q-log's floor...
-    c.old_term_scale = 2.0;              // ...with --tsallis_coeff=2.0 on the old-policy term only
-    c.deterministic_exploration = true;  // policy_tf.step(obs, deterministic=True)
-    c.timeout_terminal = true;           // plain SB2 buffer: done = terminal
+    TrainConfig preset = c;
+    preset.old_policy_interval = 1;           // --sgd_steps=1: pi_k is re-copied after every step
+    preset.bregman_step = 0.4;                // --klcoeff=0.4
+    preset.bregman = Bregman::kKl;            // log_type = "log": Shannon log-probabilities...
+    preset.log_type = LogType::kLog;          // ...plain, without the q-log's floor...
+    preset.old_term_scale = 2.0;              // ...with --tsallis_coeff=2.0 on the old-policy term
+    preset.deterministic_exploration = true;  // policy_tf.step(obs, deterministic=True)
+    preset.timeout_terminal = true;           // plain SB2 buffer: done = terminal
+    // The preset decides these: a flag (or config key) that asks otherwise is refused, not
+    // overridden.
+    for (const Flag& f : flags()) {
+      const bool given = std::find(c.given.begin(), c.given.end(), f.name) != c.given.end();
+      require(!given || f.get(c) == f.get(preset), "--preset mdpo-auto-released sets --" +
+                                                       std::string(f.name) + " " + f.get(preset) +
+                                                       "; drop the other value given");
+    }
+    c = preset;
   }
 }
 

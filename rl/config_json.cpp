@@ -89,6 +89,7 @@ void apply_config_json(const std::string& text, const std::string& origin, Train
     } else {
       throw UsageError(origin + ": key '" + key + "' needs a string, number or boolean");
     }
+    c.given.push_back(key);
     try {
       flag->set(c, v);
     } catch (const UsageError& e) {

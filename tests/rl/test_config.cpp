@@ -111,6 +111,18 @@ TEST_CASE("config: the preset's settings are flags too: spelled out, they make t
   CHECK(error_of({"--exploration", "noisy"}).find("--exploration") == 0);
   CHECK(error_of({"--preset", "mdpo-auto-released", "--old-term-scale", "1"}) ==
         "--preset mdpo-auto-released sets --old-term-scale 2; drop the other value given");
+  // A value the preset would override is refused even when it is the default's...
+  CHECK(error_of({"--preset", "mdpo-auto-released", "--exploration", "stochastic"}) ==
+        "--preset mdpo-auto-released sets --exploration deterministic; drop the other value given");
+  CHECK(error_of({"--old-policy-interval", "1000", "--preset", "mdpo-auto-released"}) ==
+        "--preset mdpo-auto-released sets --old-policy-interval 1; drop the other value given");
+  // ...and from a config file too; the preset's own values may be given.
+  const std::string file = write_temp("preset.json", R"({"old-policy-interval": 1000})");
+  CHECK(error_of({"--config", file, "--preset", "mdpo-auto-released"}) ==
+        "--preset mdpo-auto-released sets --old-policy-interval 1; drop the other value given");
+  CHECK(parse({"--preset", "mdpo-auto-released", "--old-policy-interval", "1", "--exploration",
+               "deterministic", "--tsallis-q", "2"})
+            .deterministic_exploration);
   CHECK(error_of({"--algo", "sac", "--old-term-scale", "2"}).find("not SAC's") !=
         std::string::npos);
 }
