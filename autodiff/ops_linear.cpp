@@ -9,20 +9,27 @@ namespace mdpo::ad {
 
 namespace {
 
-// d(x W + b) with upstream g: dx = g W^T, dW = x^T g, db = column sums of g.
+// d(x W + b) with upstream g: dx = g W^T, dW = x^T g, db = column sums of g. Each into a
+// fresh adjoint (take_fresh) overwrites it: the product without adding, beta 0.
 template <class T, class G>
 void linear_backward(Tape<T>& t, const Node<T>& n, const G& g) {
   Node<T>& x = t.node(n.in[0]);
   Node<T>& w = t.node(n.in[1]);
   Node<T>& b = t.node(n.in[2]);
-  if (x.needs_grad) product(x.adj, g, w.value.transpose(), true);
-  if (w.needs_grad) product(w.adj, x.value.transpose(), g, true);
-  if (b.needs_grad) b.adj += g.colwise().sum();
+  if (x.needs_grad) product(x.adj, g, w.value.transpose(), !take_fresh(x));
+  if (w.needs_grad) product(w.adj, x.value.transpose(), g, !take_fresh(w));
+  if (b.needs_grad) {
+    if (take_fresh(b)) {
+      b.adj = g.colwise().sum();
+    } else {
+      b.adj += g.colwise().sum();
+    }
+  }
 }
 
-// Each op's identity (tape.hpp).
-constexpr OpTag kMatmul{"matmul"}, kLinear{"linear"}, kLinearRelu{"linear_relu"},
-    kLinearPair{"linear_pair"};
+// Each op's identity (tape.hpp); their backwards all assign.
+constexpr OpTag kMatmul{"matmul", true}, kLinear{"linear", true}, kLinearRelu{"linear_relu", true},
+    kLinearPair{"linear_pair", true};
 
 template <class T>
 Var<T> record_linear(const OpTag& op, Var<T> x, Var<T> w, Var<T> b, BackwardFn<T> backward) {
@@ -54,8 +61,9 @@ Var<T> matmul(Var<T> a, Var<T> b) {
   Var<T> y = a.tape().record(kMatmul, a.rows(), b.cols(), {a, b}, [](Tape<T>& t, const Node<T>& n) {
     Node<T>& a = t.node(n.in[0]);
     Node<T>& b = t.node(n.in[1]);
-    if (a.needs_grad) product(a.adj, n.adj, b.value.transpose(), true);  // d(AB) = dA B + A dB
-    if (b.needs_grad) product(b.adj, a.value.transpose(), n.adj, true);
+    // d(AB) = dA B + A dB
+    if (a.needs_grad) product(a.adj, n.adj, b.value.transpose(), !take_fresh(a));
+    if (b.needs_grad) product(b.adj, a.value.transpose(), n.adj, !take_fresh(b));
   });
   product(detail::out(y), a.value(), b.value(), false);
   return y;
@@ -120,6 +128,14 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
   const bool relu = l.relu;
   Node<T>& x = t.node(n.in[0]);
   const int x_mask = input_mask(x, l.shared);
+  // x's groups are written by the groups that carry a gradient into them: a fresh adjoint of x
+  // is overwritten only if they cover it, else zeroed first.
+  const int x_writes = l.mask & x_mask;
+  bool x_fresh = x.needs_grad && take_fresh(x);
+  if (x_fresh && !l.shared && x_writes != 3) {
+    x.adj.setZero();
+    x_fresh = false;
+  }
   // Scratch before the threads start: the arena is not thread-safe.
   MatrixMap<T> g = relu ? t.scratch(n.adj.rows(), n.adj.cols()) : n.adj;
   std::array<MatrixMap<T>, 2> dx{MatrixMap<T>(nullptr, 0, 0), MatrixMap<T>(nullptr, 0, 0)};
@@ -146,13 +162,19 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
                        .select(n.adj.middleCols(grp * l.n, l.n).array(), T(0));
     }
     auto xg = x.value.middleCols(l.x0(grp), l.k);
-    if (w.needs_grad) mul(w.adj, xg.transpose(), gg, true);
-    if (b.needs_grad) b.adj += gg.colwise().sum();
+    if (w.needs_grad) mul(w.adj, xg.transpose(), gg, !take_fresh(w));
+    if (b.needs_grad) {
+      if (take_fresh(b)) {
+        b.adj = gg.colwise().sum();
+      } else {
+        b.adj += gg.colwise().sum();
+      }
+    }
     if (!(x_mask >> grp & 1)) return;
     if (l.shared) {
       mul(dx[grp], gg, w.value.transpose(), false);
     } else {
-      mul(x.adj.middleCols(l.x0(grp), l.k), gg, w.value.transpose(), true);
+      mul(x.adj.middleCols(l.x0(grp), l.k), gg, w.value.transpose(), !x_fresh);
     }
   };
   if (solo) {
@@ -161,8 +183,16 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
     for_pair(group);
   }
   if (x.needs_grad && l.shared) {  // in this order on any thread count
-    if (l.mask & 1) x.adj += dx[0];
-    if (l.mask & 2) x.adj += dx[1];
+    for (int grp = 0; grp < 2; ++grp) {
+      if (!(l.mask >> grp & 1)) continue;
+      if (x_fresh) {
+        x.adj = dx[grp];
+      } else {
+        x.adj += dx[grp];
+      }
+      x_fresh = false;
+    }
+    if (x_fresh) x.adj.setZero();  // no group carried a gradient into x
   }
 }
 

@@ -22,6 +22,7 @@ Node<T>& Tape<T>::push(const OpTag& op) {
   n.op = &op;
   n.needs_grad = false;
   n.is_param = false;
+  n.adj_fresh = false;
   rebind(n.adj, 0, 0);
   rebind(n.saved, 0, 0);
   return n;
@@ -116,6 +117,7 @@ void Tape<T>::backward(Var<T> y) {
                                 " (pass a seed for a vector-Jacobian product)");
   }
   if (!start_backward(y)) return;
+  zero_if_fresh(node(y.id()));
   node(y.id()).adj(0, 0) += T(1);
   sweep(y.id());
 }
@@ -127,6 +129,7 @@ void Tape<T>::backward(Var<T> y, const Eigen::Ref<const Matrix<T>>& seed) {
                                 shape_of(y.value()));
   }
   if (!start_backward(y)) return;
+  zero_if_fresh(node(y.id()));
   node(y.id()).adj += seed;
   sweep(y.id());
 }
@@ -142,7 +145,7 @@ bool Tape<T>::start_backward(Var<T> y) {
     Node<T>& n = node(i);
     if (!live_[static_cast<std::size_t>(i)] || !n.needs_grad) continue;
     for (int k = 0; k < n.n_in; ++k) live_[static_cast<std::size_t>(n.in[k])] = 1;
-    if (!n.is_param) n.adj.setZero();
+    if (!n.is_param) n.adj_fresh = true;
   }
   return true;
 }
@@ -151,8 +154,17 @@ template <class T>
 void Tape<T>::sweep(int last) {
   const detail::BackwardSweep marked;  // for Precision::bf16_backward
   for (int i = last; i >= 0; --i) {
-    const Node<T>& n = node(i);
-    if (n.backward && live_[static_cast<std::size_t>(i)]) n.backward(*this, n);
+    Node<T>& n = node(i);
+    if (!live_[static_cast<std::size_t>(i)]) continue;
+    zero_if_fresh(n);  // nothing reached it: its gradient is 0
+    if (!n.backward) continue;
+    if (!n.op->assigns) {
+      for (int k = 0; k < n.n_in; ++k) {
+        Node<T>& in = node(n.in[k]);
+        if (in.needs_grad) zero_if_fresh(in);
+      }
+    }
+    n.backward(*this, n);
   }
 }
 

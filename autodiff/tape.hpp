@@ -27,9 +27,12 @@ template <class T>
 using BackwardFn = void (*)(Tape<T>&, const Node<T>&);
 
 // An op's identity: one static object per op, which nodes point to (compared by address, as a
-// string literal's is not guaranteed unique); its name goes into messages.
+// string literal's is not guaranteed unique); its name goes into messages. An op whose backward
+// `assigns` takes each input's fresh adjoint itself (take_fresh: a product then writes it with
+// beta 0); for the others the sweep zeroes a fresh input's adjoint just before they add to it.
 struct OpTag {
   const char* name;
+  bool assigns = false;
 };
 
 template <class T>
@@ -44,7 +47,24 @@ struct Node {
   const OpTag* op = nullptr;
   bool needs_grad = false;
   bool is_param = false;  // adj is the parameter's own grad buffer
+  // In a backward, adj holds no contribution yet: stale memory, zeroed or overwritten by the
+  // first write (not zeroed up front, which cost a pass over every adjoint per backward).
+  bool adj_fresh = false;
 };
+
+// For an op that assigns: whether `in`'s adjoint is fresh, so the op's write must overwrite it
+// rather than add; from then on it is not.
+template <class T>
+bool take_fresh(Node<T>& in) {
+  if (!in.adj_fresh) return false;  // no write: a parameter's node may be read on two threads
+  in.adj_fresh = false;
+  return true;
+}
+
+template <class T>
+void zero_if_fresh(Node<T>& n) {
+  if (take_fresh(n)) n.adj.setZero();
+}
 
 // The state a node's op stored with Tape::set_state (a free function: inside a template, a member
 // template call would need the `template` keyword).
@@ -141,7 +161,7 @@ class Tape {
  private:
   Node<T>& push(const OpTag& op);
   void rebind(MatrixMap<T>& map, Index rows, Index cols);
-  // Checks y, marks the nodes it depends on and zeroes their adjoints; false if no gradient.
+  // Checks y, marks the nodes it depends on and their adjoints fresh; false if no gradient.
   bool start_backward(Var<T> y);
   void sweep(int last);
 

@@ -106,6 +106,72 @@ TEST_CASE("reset keeps the memory: the same graph again needs no more") {
   }
 }
 
+// Adjoints are not zeroed up front: a product or layer overwrites a fresh one (beta 0), and the
+// sweep zeroes a fresh input of any other op just before it adds. So the memory an adjoint
+// reuses must never show: after a graph that left large adjoints in the arena, the same graph
+// gives the same gradients bit for bit, and they match finite differences.
+TEST_CASE("fresh adjoints over reused memory: overwritten or zeroed, never added to") {
+  std::vector<Param<double>> ps;
+  for (auto [r, c] : {std::pair{4, 5},
+                      {1, 5},
+                      {5, 3},
+                      {1, 3},
+                      {5, 3},
+                      {3, 2},
+                      {1, 2},
+                      {3, 2},
+                      {1, 2},
+                      {5, 3},
+                      {1, 3}}) {
+    ps.emplace_back("p", r, c);
+    ps.back().value = random_matrix(r, c, ps.size());
+  }
+  Param<double> frozen_w("wf", 5, 3), frozen_b("bf", 1, 3);
+  frozen_w.value = random_matrix(5, 3, 50);
+  frozen_b.value = random_matrix(1, 3, 51);
+  Mat x_in = random_matrix(5, 4, 60), x2_in = random_matrix(5, 5, 61);
+  V pair_out;  // linear_pair's output below, for its adjoint
+  auto graph = [&](Tape<double>& t, double scale) {
+    auto p = [&](int i) { return t.param(ps[static_cast<std::size_t>(i)]); };
+    V h = linear_relu(t.input(x_in * scale), p(0), p(1));  // 5 x 5, four consumers:
+    V a = sum(linear(h, p(2), p(3)));                      // a layer (assigns)
+    V m = mean(square(matmul(h, h)));                      // both inputs of one product
+    V e = sum(exp(h * 0.1));                               // an elementwise op (zeroed)
+    V w = square(p(4));                                    // a weight that is a node
+    V l = sum(linear(h, w, p(10)));
+    // A pair beside a frozen network (pi beside pi_k): only group 0 carries a gradient, so
+    // the next pair, reading it group by group, writes half of its adjoint; the rest is zeroed.
+    // (The graph that leaves garbage trains group 1 too, so that it writes that half.)
+    V wf = scale == 1.0 ? t.frozen(frozen_w) : t.param(frozen_w);
+    pair_out = linear_pair(t.input(x2_in), p(9), p(10), wf, t.frozen(frozen_b), true);
+    V q = sum(linear_pair(pair_out, p(5), p(6), p(7), p(8), false));
+    return (a + m + e + l + q) * scale;
+  };
+  GradCheckOptions options;
+  options.tolerance = kTolerance;
+  std::vector<Param<double>*> params;
+  for (Param<double>& q : ps) params.push_back(&q);
+  const GradCheckResult r = check_gradients(
+      "fresh adjoints", [&](Tape<double>& t) { return graph(t, 1.0); }, params, options);
+  INFO(r.report());
+  CHECK(r.passed);
+
+  Tape<double> t;
+  std::vector<Mat> first;
+  for (double scale : {1.0, 1e3, 1.0}) {  // the middle graph leaves large adjoints behind
+    t.reset();
+    for (Param<double>& q : ps) q.zero_grad();
+    t.backward(graph(t, scale));
+    if (scale != 1.0) continue;
+    CHECK(pair_out.grad().rightCols(3).isZero());  // group 1's half: no gradient
+    if (first.empty()) {
+      for (Param<double>& q : ps) first.push_back(q.grad);
+    } else {
+      for (std::size_t i = 0; i < ps.size(); ++i) CHECK(ps[i].grad == first[i]);
+    }
+  }
+}
+
 TEST_CASE("backward: the loss must be 1x1 unless a seed is given") {
   Param<double> w("w", 2, 3);
   Tape<double> t;
