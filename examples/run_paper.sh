@@ -128,7 +128,7 @@ case ${1:-} in
     if [[ $name == paper-1m ]]; then
       # Runs finished on an earlier machine (committed) are not run again.
       [[ -d $repo/examples/results/paper_1m/runs ]] &&
-        MDPO=$P/build/rl/mdpo scripts/sweep restore $sweep_file --dir "$P/sweep" \
+        MDPO=$P/build/rl/mdpo scripts/sweep restore "$sweep_file" --dir "$P/sweep" \
           --from "$repo/examples/results/paper_1m/runs" --commit "$pinned" >> "$P/run.log"
       MDPO=$P/build/rl/mdpo setsid nice -n 19 bash -c "
         echo 19 > /proc/self/autogroup 2> /dev/null || true
