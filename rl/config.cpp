@@ -200,7 +200,7 @@ const std::vector<Flag>& flags() {
                 "fp32, or bf16: matrix products take bfloat16 inputs and accumulate in float "
                 "(needs AVX-512 BF16 or AMX; measured to slow SAC's learning on Walker2d, "
                 "examples/results/bf16), or bf16-backward: only the gradients' products do "
-                "(SAC on Walker2d learns as in fp32, examples/results/bf16)",
+                "(SAC and MDPO-Auto on Walker2d learn as in fp32, examples/results/bf16)",
                 kPrecisions),
       MDPO_STR(run_dir, "run-dir", "output folder (default runs/{env}__{algo}__{seed}__{time})"),
       MDPO_INT(eval_freq, "eval-freq", "env steps between evaluations"),
