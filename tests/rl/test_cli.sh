@@ -68,6 +68,9 @@ status=$?
   { echo "a diverged run: got status $status and [$err]"; fail=1; }
 rm -rf "$(dirname "$run")"
 
-"$mdpo" train --help | grep -q -- "--old-policy-interval V" || { echo "train --help lacks a flag"; fail=1; }
+# The help whole first: grep -q stops reading at its match, and under pipefail mdpo's SIGPIPE
+# on the rest of the help would fail the line (seen under load).
+help=$("$mdpo" train --help)
+grep -q -- "--old-policy-interval V" <<< "$help" || { echo "train --help lacks a flag"; fail=1; }
 [[ $fail -eq 0 ]] && echo "mdpo CLI: every bad input gave its one-line error"
 exit $fail
