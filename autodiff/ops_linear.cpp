@@ -18,13 +18,7 @@ void linear_backward(Tape<T>& t, const Node<T>& n, const G& g) {
   Node<T>& b = t.node(n.in[2]);
   if (x.needs_grad) product(x.adj, g, w.value.transpose(), !take_fresh(x));
   if (w.needs_grad) product(w.adj, x.value.transpose(), g, !take_fresh(w));
-  if (b.needs_grad) {
-    if (take_fresh(b)) {
-      b.adj = g.colwise().sum();
-    } else {
-      b.adj += g.colwise().sum();
-    }
-  }
+  if (b.needs_grad) assign_or_add(b, g.colwise().sum());
 }
 
 // Each op's identity (tape.hpp); their backwards all assign.
@@ -128,13 +122,15 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
   const bool relu = l.relu;
   Node<T>& x = t.node(n.in[0]);
   const int x_mask = input_mask(x, l.shared);
-  // x's groups are written by the groups that carry a gradient into them: a fresh adjoint of x
-  // is overwritten only if they cover it, else zeroed first.
-  const int x_writes = l.mask & x_mask;
-  bool x_fresh = x.needs_grad && take_fresh(x);
-  if (x_fresh && !l.shared && x_writes != 3) {
-    x.adj.setZero();
-    x_fresh = false;
+  // Read group by group, x's column blocks are written by the groups that carry a gradient into
+  // them: a fresh adjoint of x is overwritten only if both do, else zeroed first.
+  bool x_fresh = false;
+  if (x.needs_grad && !l.shared) {
+    x_fresh = take_fresh(x);
+    if (x_fresh && (l.mask & x_mask) != 3) {
+      x.adj.setZero();
+      x_fresh = false;
+    }
   }
   // Scratch before the threads start: the arena is not thread-safe.
   MatrixMap<T> g = relu ? t.scratch(n.adj.rows(), n.adj.cols()) : n.adj;
@@ -163,13 +159,7 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
     }
     auto xg = x.value.middleCols(l.x0(grp), l.k);
     if (w.needs_grad) mul(w.adj, xg.transpose(), gg, !take_fresh(w));
-    if (b.needs_grad) {
-      if (take_fresh(b)) {
-        b.adj = gg.colwise().sum();
-      } else {
-        b.adj += gg.colwise().sum();
-      }
-    }
+    if (b.needs_grad) assign_or_add(b, gg.colwise().sum());
     if (!(x_mask >> grp & 1)) return;
     if (l.shared) {
       mul(dx[grp], gg, w.value.transpose(), false);
@@ -184,15 +174,9 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
   }
   if (x.needs_grad && l.shared) {  // in this order on any thread count
     for (int grp = 0; grp < 2; ++grp) {
-      if (!(l.mask >> grp & 1)) continue;
-      if (x_fresh) {
-        x.adj = dx[grp];
-      } else {
-        x.adj += dx[grp];
-      }
-      x_fresh = false;
+      if (l.mask >> grp & 1) assign_or_add(x, dx[grp]);
     }
-    if (x_fresh) x.adj.setZero();  // no group carried a gradient into x
+    zero_if_fresh(x);  // no group carried a gradient into x
   }
 }
 

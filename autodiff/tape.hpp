@@ -66,6 +66,16 @@ void zero_if_fresh(Node<T>& n) {
   if (take_fresh(n)) n.adj.setZero();
 }
 
+// For an op that assigns: `in`'s adjoint = e if fresh, else += e.
+template <class T, class E>
+void assign_or_add(Node<T>& in, const E& e) {
+  if (take_fresh(in)) {
+    in.adj = e;
+  } else {
+    in.adj += e;
+  }
+}
+
 // The state a node's op stored with Tape::set_state (a free function: inside a template, a member
 // template call would need the `template` keyword).
 template <class S, class T>

@@ -25,8 +25,6 @@ struct Flag {
 };
 
 const std::vector<Flag>& flags();
-// The flag of that name; an unknown one is a UsageError.
-const Flag& find_flag(const std::string& name);
 
 [[noreturn]] void bad_value(const std::string& flag, const std::string& what, const std::string& v);
 std::int64_t to_int(const std::string& flag, const std::string& v);
