@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "autodiff/threads.hpp"
+#include "nn/adam.hpp"
 #include "rl/algorithms.hpp"
 #include "rl/replay_buffer.hpp"
 
@@ -74,6 +75,37 @@ void BM_ReplaySample(benchmark::State& state) {
   for (auto _ : state) {
     buffer.sample(rng, kBatch, false, batch);
     benchmark::DoNotOptimize(batch.obs.data());
+  }
+}
+
+// zero_grad and one Adam step over the twin critics' parameters at Walker2d sizes (2 x 72,449
+// floats), their gradients refilled between steps from a fixed copy (as a backward would write
+// them; the copy is timed too, being no more than what a backward's products write).
+void BM_AdamStep(benchmark::State& state) {
+  std::vector<mdpo::ad::Param<float>> params;
+  for (int q = 0; q < 2; ++q) {
+    for (auto [rows, cols] : {std::pair<Index, Index>{kObs + kAct, kHidden},
+                              {1, kHidden},
+                              {kHidden, kHidden},
+                              {1, kHidden},
+                              {kHidden, 1},
+                              {1, 1}}) {
+      params.emplace_back(std::to_string(params.size()), rows, cols);
+    }
+  }
+  mdpo::nn::ParameterSet<float> set;
+  std::vector<Mat> grads;
+  for (auto& p : params) {
+    p.value.setRandom();
+    grads.push_back(Mat::Random(p.value.rows(), p.value.cols()));
+    set.add(p);
+  }
+  mdpo::nn::Adam<float> adam(set);
+  for (auto _ : state) {
+    adam.zero_grad();
+    for (std::size_t i = 0; i < params.size(); ++i) params[i].grad += grads[i];
+    adam.step();
+    benchmark::DoNotOptimize(params[0].value.data());
   }
 }
 
@@ -311,6 +343,7 @@ BENCHMARK(BM_SacGemmRoofline)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacGemmRooflineBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacGemmRooflineEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReplaySample)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AdamStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SacUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateEigen)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SacUpdateBf16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);

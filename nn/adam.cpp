@@ -1,5 +1,6 @@
 #include "nn/adam.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nn/archive.hpp"
@@ -22,12 +23,22 @@ void Adam<T>::step() {
   const double c2 = 1.0 - std::pow(options_.beta2, static_cast<double>(t_));
   const T b1 = T(options_.beta1), b2 = T(options_.beta2), eps = T(options_.eps);
   const T step_size = T(options_.lr / c1), inv_sqrt_c2 = T(1.0 / std::sqrt(c2));
+  // In chunks that stay in L1 between the three lines (one pass over memory, not three). A
+  // chunk is a whole number of SIMD packets, so every element takes the same instructions as
+  // in one pass of each line.
+  constexpr Index kChunk = 2048;
+  using Span = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>;
   for (std::size_t i = 0; i < params_.size(); ++i) {
     Param<T>& p = params_[i];
-    auto g = p.grad.array();
-    m_[i].array() = b1 * m_[i].array() + (T(1) - b1) * g;
-    v_[i].array() = b2 * v_[i].array() + (T(1) - b2) * g.square();
-    p.value.array() -= step_size * m_[i].array() / (v_[i].array().sqrt() * inv_sqrt_c2 + eps);
+    const Index size = p.value.size();
+    for (Index at = 0; at < size; at += kChunk) {
+      const Index len = std::min(kChunk, size - at);
+      Span g(p.grad.data() + at, len), m(m_[i].data() + at, len), v(v_[i].data() + at, len);
+      Span theta(p.value.data() + at, len);
+      m = b1 * m + (T(1) - b1) * g;
+      v = b2 * v + (T(1) - b2) * g.square();
+      theta -= step_size * m / (v.sqrt() * inv_sqrt_c2 + eps);
+    }
   }
 }
 
