@@ -25,8 +25,21 @@ void linear_backward(Tape<T>& t, const Node<T>& n, const G& g) {
 constexpr OpTag kMatmul{"matmul", true}, kLinear{"linear", true}, kLinearRelu{"linear_relu", true},
     kLinearPair{"linear_pair", true};
 
+// y = x W, then y += b (and the ReLU) in one pass while y is in cache. The product writes y
+// cold (beta 0), its stores overlapping its arithmetic; filled with b first, y took a pass of
+// cache misses of its own (bench/RESULTS.md, session 12).
+template <class Y, class T>
+void add_bias(Y&& y, const MatrixMap<T>& b, bool relu) {
+  if (relu) {
+    y = (y.rowwise() + b.row(0)).cwiseMax(T(0));
+  } else {
+    y.rowwise() += b.row(0);
+  }
+}
+
 template <class T>
-Var<T> record_linear(const OpTag& op, Var<T> x, Var<T> w, Var<T> b, BackwardFn<T> backward) {
+Var<T> record_linear(const OpTag& op, Var<T> x, Var<T> w, Var<T> b, bool relu,
+                     BackwardFn<T> backward) {
   detail::require_same_tape(op.name, x, w);
   detail::require_same_tape(op.name, x, b);
   if (x.cols() != w.rows()) {
@@ -38,9 +51,8 @@ Var<T> record_linear(const OpTag& op, Var<T> x, Var<T> w, Var<T> b, BackwardFn<T
   }
   Var<T> y = x.tape().record(op, x.rows(), w.cols(), {x, w, b}, backward);
   MatrixMap<T>& out = detail::out(y);
-  // The bias first, then the product accumulates onto it: one pass over the output.
-  for (Index j = 0; j < out.cols(); ++j) out.col(j).setConstant(b.value()(0, j));
-  product(out, x.value(), w.value(), true);
+  product(out, x.value(), w.value(), false);
+  add_bias(out, b.value(), relu);
   return y;
 }
 
@@ -65,20 +77,17 @@ Var<T> matmul(Var<T> a, Var<T> b) {
 
 template <class T>
 Var<T> linear(Var<T> x, Var<T> w, Var<T> b) {
-  return record_linear<T>(kLinear, x, w, b,
+  return record_linear<T>(kLinear, x, w, b, false,
                           [](Tape<T>& t, const Node<T>& n) { linear_backward(t, n, n.adj); });
 }
 
 template <class T>
 Var<T> linear_relu(Var<T> x, Var<T> w, Var<T> b) {
-  Var<T> y = record_linear<T>(kLinearRelu, x, w, b, [](Tape<T>& t, const Node<T>& n) {
+  return record_linear<T>(kLinearRelu, x, w, b, true, [](Tape<T>& t, const Node<T>& n) {
     MatrixMap<T> g = t.scratch(n.adj.rows(), n.adj.cols());
     g.array() = (n.value.array() > T(0)).select(n.adj.array(), T(0));
     linear_backward(t, n, g);
   });
-  MatrixMap<T>& out = detail::out(y);
-  out = out.cwiseMax(T(0));
-  return y;
 }
 
 namespace {
@@ -214,9 +223,8 @@ Var<T> linear_pair(Var<T> x, Var<T> w0, Var<T> b0, Var<T> w1, Var<T> b1, bool re
   const std::array<const MatrixMap<T>*, 4> p{&w0.value(), &b0.value(), &w1.value(), &b1.value()};
   for_pair([&](int grp) {
     auto yg = out.middleCols(grp * n, n);
-    yg.rowwise() = p[2 * grp + 1]->row(0);
-    product_here(yg, xv.middleCols(l.x0(grp), k), *p[2 * grp], true);
-    if (relu) yg = yg.cwiseMax(T(0));
+    product_here(yg, xv.middleCols(l.x0(grp), k), *p[2 * grp], false);
+    add_bias(yg, *p[2 * grp + 1], relu);
   });
   return y;
 }
