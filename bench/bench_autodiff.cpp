@@ -35,8 +35,8 @@ BENCHMARK(BM_EigenGemms);
 
 // The engine: tape reset, input, linear forward, backward with a given cotangent (so that no
 // loss op is timed), gradients into the parameter and the input.
-// With state.range(0) = 1, linear_relu instead: what the ReLU costs beside the fused bias (the
-// bias is the product's initial C; the ReLU is one more pass over the output, and its mask one
+// With state.range(0) = 1, linear_relu instead: what the ReLU costs beside the bias (the bias
+// is added in one pass over the product's output, the ReLU in the same pass; its mask is one
 // select over the adjoint, as no Debian GEMM library offers an allocation-free ReLU epilogue).
 void BM_LinearForwardBackward(benchmark::State& state) {
   const bool relu = state.range(0) == 1;
