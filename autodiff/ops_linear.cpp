@@ -132,13 +132,13 @@ void linear_pair_backward(Tape<T>& t, const Node<T>& n) {
   Node<T>& x = t.node(n.in[0]);
   const int x_mask = input_mask(x, l.shared);
   // Read group by group, x's column blocks are written by the groups that carry a gradient into
-  // them: a fresh adjoint of x is overwritten only if both do, else zeroed first.
+  // them: in a fresh adjoint of x, those overwrite their block and the others' are zeroed (a
+  // frozen network beside a trained one: half the adjoint zeroed, not all of it and then added).
   bool x_fresh = false;
   if (x.needs_grad && !l.shared) {
     x_fresh = take_fresh(x);
-    if (x_fresh && (l.mask & x_mask) != 3) {
-      x.adj.setZero();
-      x_fresh = false;
+    for (int grp = 0; grp < 2 && x_fresh; ++grp) {
+      if (!((l.mask & x_mask) >> grp & 1)) x.adj.middleCols(l.x0(grp), l.k).setZero();
     }
   }
   // Scratch before the threads start: the arena is not thread-safe.

@@ -1,5 +1,6 @@
 // linear_pair: finite-difference gradients (shared and split input, ReLU or not, frozen
-// weights), equality with two linear ops, and the same bits on 1 and 2 threads.
+// weights), equality with two linear ops, a trained network beside a frozen one, and the same
+// bits on 1 and 2 threads.
 #include "autodiff/threads.hpp"
 #include "check.hpp"
 
@@ -66,6 +67,46 @@ TEST_CASE("linear_pair: frozen weights pass gradients to the input only") {
     return linear_pair(v[0], t.frozen(w0), t.frozen(b0), t.frozen(w1), t.frozen(b1), true);
   };
   expect_gradients("linear_pair frozen shared", frozen, {pair_inputs(4, 6, 6, 3, 6, 1e-3)[0]});
+}
+
+// A trained network beside a frozen one, two layers deep (pi beside pi_k, V beside V_target):
+// the second layer writes only the trained half of its input's adjoint. Run over arena memory
+// that a fully trained graph left large values in, the frozen half must come out exactly zero
+// and the trained half must be the trained network's own gradient.
+TEST_CASE("linear_pair: beside a frozen network, the input's adjoint is zero in its half") {
+  const Index batch = 5, in = 3, hidden = 4, out = 2;
+  Mat x = random_matrix(batch, in, 11);
+  std::vector<Param<double>> p;
+  for (auto [rows, cols] : {std::pair<Index, Index>{in, hidden},
+                            {1, hidden},
+                            {in, hidden},
+                            {1, hidden},
+                            {hidden, out},
+                            {1, out},
+                            {hidden, out},
+                            {1, out}}) {
+    p.emplace_back(std::to_string(p.size()), rows, cols);
+    p.back().value = random_matrix(rows, cols, 20 + p.size());
+  }
+  Tape<double> t;
+  auto layers = [&](bool frozen_half) {
+    auto w = [&](std::size_t i) {
+      return frozen_half && i % 4 >= 2 ? t.frozen(p[i]) : t.param(p[i]);
+    };
+    V h = linear_pair(t.input(x), w(0), w(1), w(2), w(3), true);
+    V y = linear_pair(h, w(4), w(5), w(6), w(7), true);
+    t.backward(y, Mat::Constant(batch, 2 * out, frozen_half ? 1.0 : 1e6));
+    return h;
+  };
+  layers(false);  // every adjoint large
+  t.reset();
+  V h = layers(true);
+  CHECK(h.grad().rightCols(hidden).isZero(0.0));
+  // The trained half by hand: dh = (dy masked by y > 0) W4^T.
+  Mat h0 = ((x * p[0].value).rowwise() + p[1].value.row(0)).cwiseMax(0.0);
+  Mat y0 = (h0 * p[4].value).rowwise() + p[5].value.row(0);
+  Mat dh0 = (y0.array() > 0).cast<double>().matrix() * p[4].value.transpose();
+  CHECK((h.grad().leftCols(hidden) - dh0).cwiseAbs().maxCoeff() < 1e-12);
 }
 
 TEST_CASE("linear_pair: 2 threads give the same bits as 1") {
