@@ -98,6 +98,9 @@ add_test(NAME "sweep: a run failed with exit status 2 is settled, retried only w
 add_test(NAME "sweep: restore takes runs finished elsewhere as finished, the rest run from step 0"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_restore.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_restore)
+add_test(NAME "sweep: aggregate's final return and wall time count the runs that reached the end"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_aggregate.sh
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_aggregate)
 add_test(NAME "sweep: the bf16 learning check's table (examples/results/bf16/summary.py)"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_bf16_summary.sh
           ${CMAKE_CURRENT_BINARY_DIR}/bf16_summary)

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# scripts/aggregate on made-up runs of unequal length (a sweep still going, a diverged run): the
+# final return and the wall time per run count only the runs that reached the group's last
+# evaluated step; each budget counts the runs that reached it; env steps/s counts all.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+work=$1
+rm -rf "$work" && mkdir -p "$work/runs"
+fail() { echo "FAIL: $*"; exit 1; }
+
+# run NAME SEED LAST_STEP SECONDS R1 R2 ...: evaluations every 1M steps, and a progress.csv
+# whose last row says how long the run took.
+run() {
+  local d=$work/runs/$1__Hopper-v4__seed$2 last=$3 secs=$4 step=1000000
+  shift 4
+  mkdir -p "$d"
+  echo "env_step,return_mean,return_std" > "$d/eval.csv"
+  for r in "$@"; do echo "$step,$r,0" >> "$d/eval.csv"; step=$((step + 1000000)); done
+  printf 'env_step,alpha,time_s\n%s,0.1,%s\n' "$last" "$secs" > "$d/progress.csv"
+}
+# sac: seeds 0 and 1 reach 3M steps (finals 300 and 500, 2 h and 4 h); seed 2 stopped at 1M
+# (final 10, 0.5 h). Counting every run, the final return was 270 and the wall time 2.17 h.
+run sac 0 3000000 7200 100 200 300
+run sac 1 3000000 14400 100 400 500
+run sac 2 1000000 1800 10
+"$root/scripts/aggregate" "$work" --out "$work/fig" --budgets 1000000,3000000 > "$work/log" ||
+  fail "aggregate: $(tail -1 "$work/log")"
+row=$(grep "^| sac |" "$work/fig/results.md") || fail "no sac row in $(cat "$work/fig/results.md")"
+# n = 2 at the end: mean 400 ± 1.96 * 141.42 / sqrt 2 = 196.0
+[[ $row == *"| 3 | 400.0 ± 196.0 (n=2) | 3,000,000 |"* ]] || fail "final return: $row"
+[[ $row == *"| 70.0 ± 58.8 (n=3) | 400.0 ± 196.0 (n=2) |"* ]] || fail "budgets: $row"
+[[ $row == *"| 3.00 h (n=2) |"* ]] || fail "wall time per run: $row"
+# env steps/s: 7M steps in 23,400 s
+[[ $row == *"| 299 |" ]] || fail "env steps/s: $row"
+echo "aggregate: final return and wall time over the runs that reached the end"
