@@ -4,10 +4,8 @@
 # evaluated step; each budget counts the runs that reached it; env steps/s counts all.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-work=$1
-rm -rf "$work" && mkdir -p "$work/runs"
-fail() { echo "FAIL: $*"; exit 1; }
+source "$here/common.sh" "" "$1"  # no binary: only scripts run here
+mkdir -p "$work/runs"
 
 # run NAME SEED LAST_STEP SECONDS R1 R2 ...: evaluations every 1M steps, and a progress.csv
 # whose last row says how long the run took.

@@ -5,10 +5,7 @@
 # too few seeds; a missing folder is a one-line error.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-work=$1
-rm -rf "$work" && mkdir -p "$work"
-fail() { echo "FAIL: $*"; exit 1; }
+source "$here/common.sh" "" "$1"  # no binary: only scripts run here
 
 # run DIR NAME SEED R100 R200 R300: a run folder with an eval.csv at 100k, 200k, 300k.
 run() {
