@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # scripts/aggregate on made-up runs of unequal length (a sweep still going, a diverged run): the
 # final return and the wall time per run count only the runs that reached the group's last
-# evaluated step; each budget counts the runs that reached it; env steps/s counts all.
+# evaluated step; each budget counts the runs that reached it; env steps/s counts all, and so
+# does the line for the whole sweep.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/common.sh" "" "$1"  # no binary: only scripts run here
@@ -31,4 +32,6 @@ row=$(grep "^| sac |" "$work/fig/results.md") || fail "no sac row in $(cat "$wor
 [[ $row == *"| 3.00 h (n=2) |"* ]] || fail "wall time per run: $row"
 # env steps/s: 7M steps in 23,400 s
 [[ $row == *"| 299 |" ]] || fail "env steps/s: $row"
+grep -q "^All 3 runs: 7,000,000 env steps in 6.5 h of their own run time, 299 env steps/s per run.$" \
+  "$work/fig/results.md" || fail "whole sweep: $(tail -1 "$work/fig/results.md")"
 echo "aggregate: final return and wall time over the runs that reached the end"
