@@ -211,9 +211,9 @@ std::vector<Gemm> mdpo_update_gemms() {
   l.forward(kObs, kAct, 2);  // pi_k at s
   l.forward(kCriticIn, 1);   // Q1(s, a~) in the policy loss, frozen
   l.backward(kCriticIn, 1, false, true);
-  l.forward(kObs, 1);                                   // V_target(s')
-  for (int q = 0; q < 2; ++q) l.forward(kCriticIn, 1);  // min(Q1, Q2)(s, a~) in the V target
-  for (int q = 0; q < 2; ++q) {                         // Q_j(s, a), trained
+  l.forward(kObs, 1);            // V_target(s')
+  l.forward(kCriticIn, 1);       // Q2(s, a~) in the V target (its Q1 is the policy loss's)
+  for (int q = 0; q < 2; ++q) {  // Q_j(s, a), trained
     l.forward(kCriticIn, 1);
     l.backward(kCriticIn, 1, true, false);
   }

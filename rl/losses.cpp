@@ -105,12 +105,13 @@ Var<T> q_log(Var<T> log_prob_dims, T tsallis_q, LogType type) {
 
 template <class T>
 Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& s, const PolicyDist<T>& old,
-                        nn::MLP<T>& q1, const MdpoCoefficients<T>& k) {
+                        nn::MLP<T>& q1, const MdpoCoefficients<T>& k, Var<T>* q1_at_sample) {
   const T c = k.bregman_step;
   Var<T> lq = q_log(s.log_prob_dims, k.tsallis_q, k.log_type);  // l_q(a~|s; theta)
   Var<T> lq_old =
       q_log(squashed_log_prob_dims(s.u, old), k.tsallis_q, k.log_type);  // l_q(a~|s; theta_k)
   Var<T> q = q_value(t, q1, obs, s.action, Grad::kFrozen);
+  if (q1_at_sample) *q1_at_sample = q;
   // MDPO off-policy soft policy loss:
   //   E[c l_q(theta) + q (lambda - c) l_q(theta_k) - Q1(s, a~)]
   Var<T> j = ad::mean(c * lq + (k.old_term_scale * (k.lambda_ - c)) * lq_old - q);
@@ -136,7 +137,10 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   Var<T> a = stop_gradient(s.action);
   nn::MLP<T>& tq1 = c.v_target_q1 ? *c.v_target_q1 : c.q1;
   nn::MLP<T>& tq2 = c.v_target_q2 ? *c.v_target_q2 : c.q2;
-  Var<T> min_q = min_pair(q_values(t, tq1, tq2, obs, a, Grad::kFrozen));
+  Var<T> min_q =
+      c.q1_at_sample.id() >= 0 && !c.v_target_q1
+          ? ad::minimum(stop_gradient(c.q1_at_sample), q_value(t, tq2, obs, a, Grad::kFrozen))
+          : min_pair(q_values(t, tq1, tq2, obs, a, Grad::kFrozen));
   Var<T> y_v = min_q - k.lambda_ * stop_gradient(q_log(s.log_prob_dims, k.tsallis_q, k.log_type));
   return half_mse(q_values(t, c.q1, c.q2, obs, act), y_q) +
          half_mse(ad::slice_cols(v_pair, 0, 1), y_v);
@@ -152,7 +156,7 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   template Var<T> entropy_coef_loss(Tape<T>&, ad::Param<T>&, Var<T>, T, CoefLossForm);             \
   template Var<T> q_log(Var<T>, T, LogType);                                                       \
   template Var<T> mdpo_policy_loss(Tape<T>&, Var<T>, const PolicySample<T>&, const PolicyDist<T>&, \
-                                   nn::MLP<T>&, const MdpoCoefficients<T>&);                       \
+                                   nn::MLP<T>&, const MdpoCoefficients<T>&, Var<T>*);              \
   template Var<T> mdpo_critic_loss(Tape<T>&, const Batch<T>&, const PolicySample<T>&,              \
                                    MdpoCritics<T>, const MdpoCoefficients<T>&, T);
 MDPO_INSTANTIATE(float)

@@ -92,10 +92,12 @@ struct MdpoCoefficients {
 // J_pi = mean[c l_q(a~|s; theta) + q (lambda - c) l_q(a~|s; theta_k) - Q1(s, a~)]
 //        + reg mean(mu^2) + reg mean(log_std^2),
 // a~ the current policy's sample, `old` the old policy pi_k's Gaussian at the same states
-// (frozen: no gradient into theta_k; gradients reach theta through u). Q1 is used frozen.
+// (frozen: no gradient into theta_k; gradients reach theta through u). Q1 is used frozen; its
+// node Q1(s, a~) goes to *q1_at_sample if given (the critic loss can reuse it, below).
 template <class T>
 Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& sample,
-                        const PolicyDist<T>& old, nn::MLP<T>& q1, const MdpoCoefficients<T>& k);
+                        const PolicyDist<T>& old, nn::MLP<T>& q1, const MdpoCoefficients<T>& k,
+                        Var<T>* q1_at_sample = nullptr);
 
 template <class T>
 struct MdpoCritics {
@@ -107,6 +109,10 @@ struct MdpoCritics {
   // passes frozen copies, so that finite differences hold the stop-gradient target fixed.
   nn::MLP<T>* v_target_q1 = nullptr;
   nn::MLP<T>* v_target_q2 = nullptr;
+  // Q1(s, a~) as the policy loss computed it (mdpo_policy_loss's q1_at_sample, the same network,
+  // weights and inputs): the V target then runs Q2 alone beside it, one forward of Q1 fewer,
+  // the same values. Unset (or with v_target_q1), it runs both.
+  Var<T> q1_at_sample{};
 };
 
 // J_Q1 + J_Q2 + J_V, trained by one optimizer:

@@ -57,9 +57,11 @@ class Mdpo final : public Agent {
     PolicyDist<float> old;  // pi_k at s, frozen, computed beside the sample (one pair graph)
     PolicySample<float> s = policy_.sample_beside(t, obs, t.input(eps), old_policy_, old);  // 1.
     k_.lambda_ = lambda;                                                                    // 2.
-    Var<float> policy_loss = mdpo_policy_loss(t, obs, s, old, q1_, k_);
+    Var<float> q1_at_sample;  // Q1(s, a~): the policy loss's, reused by the V target
+    Var<float> policy_loss = mdpo_policy_loss(t, obs, s, old, q1_, k_, &q1_at_sample);
     Var<float> value_loss =
-        mdpo_critic_loss(t, b, s, {q1_, q2_, v_, v_target_}, k_, static_cast<float>(c_.gamma));
+        mdpo_critic_loss(t, b, s, {q1_, q2_, v_, v_target_, nullptr, nullptr, q1_at_sample}, k_,
+                         static_cast<float>(c_.gamma));
     actor_opt_.zero_grad();  // 3.
     t.backward(policy_loss);
     actor_opt_.step();

@@ -223,5 +223,47 @@ TEST_CASE("MDPO critic loss: the Q target bootstraps through V_target unless ter
   CHECK(loss == doctest::Approx(want).epsilon(1e-14));
 }
 
+// The update hands the policy loss's Q1(s, a~) to the critic loss, whose V target then runs Q2
+// alone: the same losses and gradients as the V target running both critics, and no gradient
+// from J_V reaches the policy through the shared node. Equal up to summation order: Q1 alone and
+// Q1 as half of a pair may be summed differently (Eigen blocks a column block of a wider output
+// its own way; at Walker2d's sizes in float, libxsmm's kernels give the same bits, and training
+// runs are bit-identical).
+TEST_CASE("MDPO critic loss: reusing the policy loss's Q1(s, a~) changes nothing") {
+  auto run = [](bool share) {
+    Fixture f;
+    Tape<double> t;
+    V obs = t.input(f.batch.obs);
+    PolicySample<double> s = f.sample(t);
+    PolicyDist<double> old = f.old_policy.dist(t, obs, Grad::kFrozen);
+    MdpoCoefficients<double> k;
+    k.lambda_ = 0.2;
+    V q1_at_sample;
+    V policy_loss =
+        mdpo_policy_loss<double>(t, obs, s, old, f.q1, k, share ? &q1_at_sample : nullptr);
+    MdpoCritics<double> c{f.q1, f.q2, f.v, f.v_target};
+    c.q1_at_sample = q1_at_sample;
+    V critic_loss = mdpo_critic_loss<double>(t, f.batch, s, c, k, 0.9);
+    std::vector<M> out = {M::Constant(1, 1, policy_loss.item()),
+                          M::Constant(1, 1, critic_loss.item())};
+    t.backward(policy_loss);
+    for (const auto* p : f.policy.parameters()) out.push_back(p->grad);
+    for (auto* net : {&f.q1, &f.q2, &f.v}) net->parameters().zero_grad();
+    f.policy.parameters().zero_grad();
+    t.backward(critic_loss);
+    for (auto* net : {&f.q1, &f.q2, &f.v}) {
+      for (const auto* p : net->parameters()) out.push_back(p->grad);
+    }
+    for (const auto* p : f.policy.parameters()) CHECK(p->grad.isZero(0.0));  // none from J_V
+    return out;
+  };
+  const std::vector<M> both = run(false), shared = run(true);
+  REQUIRE(both.size() == shared.size());
+  for (std::size_t i = 0; i < both.size(); ++i) {
+    CHECK((both[i] - shared[i]).cwiseAbs().maxCoeff() <=
+          1e-13 * (1 + both[i].cwiseAbs().maxCoeff()));
+  }
+}
+
 }  // namespace
 }  // namespace mdpo::rl::test
