@@ -111,7 +111,8 @@ struct MdpoCritics {
   nn::MLP<T>* v_target_q2 = nullptr;
   // Q1(s, a~) as the policy loss computed it (mdpo_policy_loss's q1_at_sample, the same network,
   // weights and inputs): the V target then runs Q2 alone beside it, one forward of Q1 fewer,
-  // the same values. Unset (or with v_target_q1), it runs both.
+  // the same values up to summation order (bit for bit in float at Walker2d's sizes). Unset (or
+  // with v_target_q1), it runs both.
   Var<T> q1_at_sample{};
 };
 
