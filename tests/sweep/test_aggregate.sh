@@ -2,7 +2,7 @@
 # scripts/aggregate on made-up runs of unequal length (a sweep still going, a diverged run): the
 # final return and the wall time per run count only the runs that reached the group's last
 # evaluated step; each budget counts the runs that reached it; env steps/s counts all, and so
-# does the line for the whole sweep.
+# does the line for the whole sweep. A file cut short or holding a non-number is refused.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/common.sh" "" "$1"  # no binary: only scripts run here
@@ -34,4 +34,18 @@ row=$(grep "^| sac |" "$work/fig/results.md") || fail "no sac row in $(cat "$wor
 [[ $row == *"| 299 |" ]] || fail "env steps/s: $row"
 grep -q "^All 3 runs: 7,000,000 env steps in 6.5 h of their own run time, 299 env steps/s per run.$" \
   "$work/fig/results.md" || fail "whole sweep: $(tail -1 "$work/fig/results.md")"
-echo "aggregate: final return and wall time over the runs that reached the end"
+
+# A run's file cut short or not a number: one line naming the file and line, exit status 2.
+expect_error() {  # eval.csv content, expected message
+  rm -rf "$work/bad" && mkdir -p "$work/bad/runs/sac__Hopper-v4__seed0"
+  printf "$1" > "$work/bad/runs/sac__Hopper-v4__seed0/eval.csv"
+  local status=0 out
+  out=$("$root/scripts/aggregate" "$work/bad" --out "$work/bad/fig" 2>&1) || status=$?
+  [[ $status -eq 2 && $(wc -l <<< "$out") -eq 1 && $out == *"$2"* ]] ||
+    fail "expected exit 2 and '$2', got $status: $out"
+}
+expect_error 'env_step,return_mean\n1000,5\n2000\n' "eval.csv line 3: cut short, no return_mean"
+expect_error 'env_step,return_mean\n1000,5x\n' "eval.csv line 2: return_mean is not a finite number: '5x'"
+expect_error 'env_step,return_mean\n1000,nan\n' "eval.csv line 2: return_mean is not a finite number: 'nan'"
+expect_error 'env_step,reward\n1000,5\n' "eval.csv: no return_mean column"
+echo "aggregate: final return and wall time over the runs that reached the end; bad files refused"
