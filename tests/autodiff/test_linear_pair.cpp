@@ -75,7 +75,7 @@ TEST_CASE("linear_pair: frozen weights pass gradients to the input only") {
 // and the trained half must be the trained network's own gradient.
 TEST_CASE("linear_pair: beside a frozen network, the input's adjoint is zero in its half") {
   const Index batch = 5, in = 3, hidden = 4, out = 2;
-  Mat x = random_matrix(batch, in, 11);
+  Mat x = random_matrix(batch, in, 12);
   std::vector<Param<double>> p;
   for (auto [rows, cols] : {std::pair<Index, Index>{in, hidden},
                             {1, hidden},
@@ -107,6 +107,16 @@ TEST_CASE("linear_pair: beside a frozen network, the input's adjoint is zero in 
   Mat y0 = (h0 * p[4].value).rowwise() + p[5].value.row(0);
   Mat dh0 = (y0.array() > 0).cast<double>().matrix() * p[4].value.transpose();
   CHECK((h.grad().leftCols(hidden) - dh0).cwiseAbs().maxCoeff() < 1e-12);
+  // The trained network's parameters through both layers, against central differences, with
+  // every pre-activation away from the ReLU's kink.
+  Mat pre1 = (x * p[0].value).rowwise() + p[1].value.row(0);
+  REQUIRE(std::min(pre1.cwiseAbs().minCoeff(), y0.cwiseAbs().minCoeff()) > 1e-3);
+  auto trained = [&](Tape<double>& tt, const Vs& v) {
+    V h1 = linear_pair(tt.input(x), v[0], v[1], tt.frozen(p[2]), tt.frozen(p[3]), true);
+    return linear_pair(h1, v[2], v[3], tt.frozen(p[6]), tt.frozen(p[7]), true);
+  };
+  expect_gradients("linear_pair beside a frozen network, two layers", trained,
+                   {p[0].value, p[1].value, p[4].value, p[5].value});
 }
 
 TEST_CASE("linear_pair: 2 threads give the same bits as 1") {
