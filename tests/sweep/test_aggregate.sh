@@ -2,7 +2,9 @@
 # scripts/aggregate on made-up runs of unequal length (a sweep still going, a diverged run): the
 # final return and the wall time per run count only the runs that reached the group's last
 # evaluated step; each budget counts the runs that reached it; env steps/s counts all, and so
-# does the line for the whole sweep. A file cut short or holding a non-number is refused.
+# does the line for the whole sweep. A pair of algorithms gets Welch's interval and the
+# permutation test, each run its coefficient at the end. A file cut short or holding a non-number
+# is refused.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/common.sh" "" "$1"  # no binary: only scripts run here
@@ -23,6 +25,13 @@ run() {
 run sac 0 3000000 7200 100 200 300
 run sac 1 3000000 14400 100 400 500
 run sac 2 1000000 1800 10
+# mdpo: seeds 0 and 1 reach 3M (finals 100 and 300, 1 h each), with a lambda column that is
+# empty before the first update, as mdpo's progress.csv is.
+for s in 0 1; do
+  run mdpo $s 3000000 3600 50 80 $((100 + 200 * s))
+  printf 'env_step,lambda,time_s\n1000,,0.1\n3000000,0.05,3600\n' \
+    > "$work/runs/mdpo__Hopper-v4__seed$s/progress.csv"
+done
 "$root/scripts/aggregate" "$work" --out "$work/fig" --budgets 1000000,3000000 > "$work/log" ||
   fail "aggregate: $(tail -1 "$work/log")"
 row=$(grep "^| sac |" "$work/fig/results.md") || fail "no sac row in $(cat "$work/fig/results.md")"
@@ -32,8 +41,25 @@ row=$(grep "^| sac |" "$work/fig/results.md") || fail "no sac row in $(cat "$wor
 [[ $row == *"| 3.00 h (n=2) |"* ]] || fail "wall time per run: $row"
 # env steps/s: 7M steps in 23,400 s
 [[ $row == *"| 299 |" ]] || fail "env steps/s: $row"
-grep -q "^All 3 runs: 7,000,000 env steps in 6.5 h of their own run time, 299 env steps/s per run.$" \
-  "$work/fig/results.md" || fail "whole sweep: $(tail -1 "$work/fig/results.md")"
+# 13M steps in 30,600 s
+grep -q "^All 5 runs: 13,000,000 env steps in 8.5 h of their own run time, 425 env steps/s per run.$" \
+  "$work/fig/results.md" || fail "whole sweep: $(grep '^All' "$work/fig/results.md")"
+# The pair at 3M: mdpo 100, 300 against sac 300, 500. Equal variances and sizes, so Welch's df is
+# 2(n - 1) = 2: -200 ± t(0.975, 2) 4.302653 * 141.421 = ± 608.49. Of the 6 splits of the four
+# values into pairs, 4 differ by 200.
+pair=$(grep "^| Hopper-v4 | mdpo | sac |" "$work/fig/results.md") || fail "no pair: $(cat "$work/fig/results.md")"
+[[ $pair == "| Hopper-v4 | mdpo | sac | 3,000,000 | 2, 2 | -200.0 | -808.5 to +408.5 (df 2.0) | 0.667 (4/6) |" ]] ||
+  fail "pair: $pair"
+# Each run's coefficient at its end: the lambda column, though the first row has none.
+grep -q "^| mdpo (Hopper-v4) | 1 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 |$" \
+  "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
+# Student's t quantiles against a table's (4 decimals).
+python3 - "$root/scripts/aggregate" << 'EOF' || fail "t quantiles"
+import importlib.machinery, sys
+m = importlib.machinery.SourceFileLoader("aggregate", sys.argv[1]).load_module()
+for df, q in [(1, 12.7062), (4, 2.7764), (10, 2.2281), (30, 2.0423)]:
+    assert abs(m.student_t_quantile(0.975, df) - q) < 5e-5, (df, m.student_t_quantile(0.975, df))
+EOF
 
 # A run's file cut short or not a number: one line naming the file and line, exit status 2.
 expect_error() {  # eval.csv content, expected message
@@ -48,4 +74,4 @@ expect_error 'env_step,return_mean\n1000,5\n2000\n' "eval.csv line 3: cut short,
 expect_error 'env_step,return_mean\n1000,5x\n' "eval.csv line 2: return_mean is not a finite number: '5x'"
 expect_error 'env_step,return_mean\n1000,nan\n' "eval.csv line 2: return_mean is not a finite number: 'nan'"
 expect_error 'env_step,reward\n1000,5\n' "eval.csv: no return_mean column"
-echo "aggregate: final return and wall time over the runs that reached the end; bad files refused"
+echo "aggregate: final return and wall time over the runs that reached the end, pairs, runs; bad files refused"
