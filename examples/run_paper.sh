@@ -94,7 +94,7 @@ copy_runs() {
       continue
     fi
     mkdir -p "$2/$base"
-    for f in config.json progress.csv eval.csv; do
+    for f in config.json progress.csv eval.csv cpu.csv; do
       if [[ -f $run/$f ]]; then cp "$run/$f" "$2/$base/"; fi
     done
   done

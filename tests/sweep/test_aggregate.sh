@@ -3,8 +3,8 @@
 # final return and the wall time per run count only the runs that reached the group's last
 # evaluated step; each budget counts the runs that reached it; env steps/s counts all, and so
 # does the line for the whole sweep. A pair of algorithms gets Welch's interval and the
-# permutation test, each run its coefficient at the end. A file cut short or holding a non-number
-# is refused.
+# permutation test, each run its coefficient at the end and its CPU time. A file cut short or
+# holding a non-number is refused.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/common.sh" "" "$1"  # no binary: only scripts run here
@@ -32,6 +32,12 @@ for s in 0 1; do
   printf 'env_step,lambda,time_s\n1000,,0.1\n3000000,0.05,3600\n' \
     > "$work/runs/mdpo__Hopper-v4__seed$s/progress.csv"
 done
+# CPU time (scripts/sweep's cpu.csv): seed 0 in two processes from step 0, seed 1 recorded
+# from 500k on only.
+printf 'start_step,end_step,cpu_s,wall_s\n0,1000000,1800,2000\n1000000,3000000,3600,9000\n' \
+  > "$work/runs/mdpo__Hopper-v4__seed0/cpu.csv"
+printf 'start_step,end_step,cpu_s,wall_s\n500000,3000000,2500,3000\n' \
+  > "$work/runs/mdpo__Hopper-v4__seed1/cpu.csv"
 "$root/scripts/aggregate" "$work" --out "$work/fig" --budgets 1000000,3000000 > "$work/log" ||
   fail "aggregate: $(tail -1 "$work/log")"
 row=$(grep "^| sac |" "$work/fig/results.md") || fail "no sac row in $(cat "$work/fig/results.md")"
@@ -51,8 +57,13 @@ pair=$(grep "^| Hopper-v4 | mdpo | sac |" "$work/fig/results.md") || fail "no pa
 [[ $pair == "| Hopper-v4 | mdpo | sac | 3,000,000 | 2, 2 | -200.0 | -808.5 to +408.5 (df 2.0) | 0.667 (4/6) |" ]] ||
   fail "pair: $pair"
 # Each run's coefficient at its end: the lambda column, though the first row has none.
-grep -q "^| mdpo (Hopper-v4) | 1 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 |$" \
+# and its CPU time: 3M steps in 5,400 s; seed 1's 2.5M in 2,500 s, from 500k.
+grep -q "^| mdpo (Hopper-v4) | 0 | 3,000,000 | 100.0 | 76.7 | 100.0 (3,000,000) | 0.0500 | 1.50 h | 556 |$" \
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
+grep -q "^| mdpo (Hopper-v4) | 1 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 | 0.69 h (from step 500,000) | 1000 |$" \
+  "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
+grep -q "^In CPU time (2 runs' cpu.csv): 5,500,000 env steps in 2.2 h, 696 env steps per CPU second.$" \
+  "$work/fig/results.md" || fail "CPU time: $(grep '^In CPU' "$work/fig/results.md")"
 # Student's t quantiles against a table's (4 decimals).
 python3 - "$root/scripts/aggregate" << 'EOF' || fail "t quantiles"
 import importlib.machinery, sys

@@ -61,6 +61,9 @@ while read -r mtime path; do
   [[ $(stat -c '%Y' "$path") == "$mtime" ]] || { echo "FAIL: finished run redone: $path"; exit 1; }
 done < "$work/policies_before"
 grep -lq "resuming" "$d"/logs/*.log || { echo "FAIL: no run resumed from a checkpoint"; exit 1; }
+# A stopped run's cpu.csv has a row for each process, the second from where the first stopped.
+awk -F, 'FNR == 3 && $1 > 0 { found = 1 } END { exit !found }' "$d"/runs/*/cpu.csv ||
+  { echo "FAIL: no cpu.csv row of a resumed process"; exit 1; }
 
 "$root/scripts/aggregate" "$d" --budgets 2000,4000 > "$work/aggregate.log"
 for f in returns.png coef.png results.md; do [[ -s $d/figures/$f ]] || { echo "FAIL: $f"; exit 1; }; done

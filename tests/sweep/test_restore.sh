@@ -26,6 +26,7 @@ for s in 0 1; do
   cp "$work/first/runs/sac__InvertedPendulum-v4__seed$s/"{config.json,progress.csv,eval.csv} \
     "$kept/sac__InvertedPendulum-v4__seed$s/"
 done
+cp "$work/first/runs/sac__InvertedPendulum-v4__seed0/cpu.csv" "$kept/sac__InvertedPendulum-v4__seed0/"
 for f in progress.csv eval.csv; do sed -i '$d' "$kept/sac__InvertedPendulum-v4__seed1/$f"; done
 commit=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['mdpo']['git_commit'])" \
   "$kept/sac__InvertedPendulum-v4__seed0/config.json")
@@ -39,7 +40,7 @@ grep -q "1 runs restored" "$work/r1.log" || fail "restore: $(cat "$work/r1.log")
 st=$(sweep status "$work/two.json" --dir "$d")
 grep -q "^ *0  finished  *1000 " <<< "$st" || fail "status: $st"
 grep -q "^ *1  new " <<< "$st" || fail "status: $st"
-for f in config.json progress.csv eval.csv; do
+for f in config.json progress.csv eval.csv cpu.csv; do
   cmp -s "$kept/sac__InvertedPendulum-v4__seed0/$f" "$d/runs/sac__InvertedPendulum-v4__seed0/$f" ||
     fail "$f not copied as it was"
 done
