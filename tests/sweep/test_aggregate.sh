@@ -65,11 +65,10 @@ grep -q "^| mdpo (Hopper-v4) | 1 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000)
 grep -q "^In CPU time (2 runs' cpu.csv): 5,500,000 env steps in 2.2 h, 696 env steps per CPU second.$" \
   "$work/fig/results.md" || fail "CPU time: $(grep '^In CPU' "$work/fig/results.md")"
 # Student's t quantiles against a table's (4 decimals).
-python3 - "$root/scripts/aggregate" << 'EOF' || fail "t quantiles"
-import importlib.machinery, sys
-m = importlib.machinery.SourceFileLoader("aggregate", sys.argv[1]).load_module()
+PYTHONPATH=$root/scripts python3 << 'EOF' || fail "t quantiles"
+from stats import student_t_quantile
 for df, q in [(1, 12.7062), (4, 2.7764), (10, 2.2281), (30, 2.0423)]:
-    assert abs(m.student_t_quantile(0.975, df) - q) < 5e-5, (df, m.student_t_quantile(0.975, df))
+    assert abs(student_t_quantile(0.975, df) - q) < 5e-5, (df, student_t_quantile(0.975, df))
 EOF
 
 # A run's file cut short or not a number: one line naming the file and line, exit status 2.
