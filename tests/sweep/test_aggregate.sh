@@ -53,9 +53,14 @@ grep -q "^All 5 runs: 13,000,000 env steps in 8.5 h of their own run time, 425 e
 # The pair at 3M: mdpo 100, 300 against sac 300, 500. Equal variances and sizes, so Welch's df is
 # 2(n - 1) = 2: -200 ± t(0.975, 2) 4.302653 * 141.421 = ± 608.49. Of the 6 splits of the four
 # values into pairs, 4 differ by 200.
-pair=$(grep "^| Hopper-v4 | mdpo | sac |" "$work/fig/results.md") || fail "no pair: $(cat "$work/fig/results.md")"
-[[ $pair == "| Hopper-v4 | mdpo | sac | 3,000,000 | 2, 2 | -200.0 | -808.5 to +408.5 (df 2.0) | 0.667 (4/6) |" ]] ||
-  fail "pair: $pair"
+pair=$(grep "^| Hopper-v4 | mdpo | sac | 3,000,000 | last evaluation |" "$work/fig/results.md") ||
+  fail "no pair: $(cat "$work/fig/results.md")"
+[[ $pair == *"| 2, 2 | -200.0 | -808.5 to +408.5 (df 2.0) | 0.667 (4/6) |" ]] || fail "pair: $pair"
+# By the mean of the last 10 (here all 3) evaluations: mdpo 76.7, 143.3, sac 200, 333.3; Welch's
+# df (2222/2 + 8889/2)^2 / ((2222/2)^2 + (8889/2)^2) = 1.47; 2 of the 6 splits differ by 156.7.
+pair=$(grep "^| Hopper-v4 | mdpo | sac | 3,000,000 | mean of last 10 |" "$work/fig/results.md") ||
+  fail "no pair by the last 10: $(cat "$work/fig/results.md")"
+[[ $pair == *"| 2, 2 | -156.7 | "*" (df 1.5) | 0.333 (2/6) |" ]] || fail "pair by the last 10: $pair"
 # Each run's coefficient at its end: the lambda column, though the first row has none.
 # and its CPU time: 3M steps in 5,400 s; seed 1's 2.5M in 2,500 s, from 500k.
 grep -q "^| mdpo (Hopper-v4) | 0 | 3,000,000 | 100.0 | 76.7 | 100.0 (3,000,000) | 0.0500 | 1.50 h | 556 |$" \
