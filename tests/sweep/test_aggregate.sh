@@ -63,12 +63,18 @@ pair=$(grep "^| Hopper-v4 | mdpo | sac | 3,000,000 | mean of last 10 |" "$work/f
 [[ $pair == *"| 2, 2 | -156.7 | "*" (df 1.5) | 0.333 (2/6) |" ]] || fail "pair by the last 10: $pair"
 # Each run's coefficient at its end: the lambda column, though the first row has none.
 # and its CPU time: 3M steps in 5,400 s; seed 1's 2.5M in 2,500 s, from 500k.
-grep -q "^| mdpo (Hopper-v4) | 0 | 3,000,000 | 100.0 | 76.7 | 100.0 (3,000,000) | 0.0500 | 1.50 h | 556 |$" \
+grep -q "^| mdpo (Hopper-v4) | 0 | 50.0 | 100.0 | 3,000,000 | 100.0 | 76.7 | 100.0 (3,000,000) | 0.0500 | 1.50 h | 556 |$" \
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
-grep -q "^| mdpo (Hopper-v4) | 1 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 | 0.69 h (from step 500,000) | 1000 |$" \
+grep -q "^| mdpo (Hopper-v4) | 1 | 50.0 | 300.0 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 | 0.69 h (from step 500,000) | 1000 |$" \
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
 grep -q "^In CPU time (2 runs' cpu.csv): 5,500,000 env steps in 2.2 h, 696 env steps per CPU second.$" \
   "$work/fig/results.md" || fail "CPU time: $(grep '^In CPU' "$work/fig/results.md")"
+# Its header and separator have as many columns as its rows.
+awk -F'|' '/^## Runs/ { on = 1 } on && /^\|/ { n[NF]++ } END { exit length(n) != 1 }' \
+  "$work/fig/results.md" || fail "the runs table's columns: $(sed -n '/## Runs/,$p' "$work/fig/results.md")"
+# A run that stopped before a budget has none there.
+grep -q "^| sac (Hopper-v4) | 2 | 10.0 | – | 1,000,000 | 10.0 |" "$work/fig/results.md" ||
+  fail "per run, short: $(grep '^| sac (' "$work/fig/results.md")"
 # Student's t quantiles against a table's (4 decimals).
 PYTHONPATH=$root/scripts python3 << 'EOF' || fail "t quantiles"
 from stats import student_t_quantile
