@@ -33,11 +33,13 @@ for s in 0 1; do
     > "$work/runs/mdpo__Hopper-v4__seed$s/progress.csv"
 done
 # CPU time (scripts/sweep's cpu.csv): seed 0 in two processes from step 0, seed 1 recorded
-# from 500k on only.
+# from 500k on only, and then a process that only evaluated.
 printf 'start_step,end_step,cpu_s,wall_s\n0,1000000,1800,2000\n1000000,3000000,3600,9000\n' \
   > "$work/runs/mdpo__Hopper-v4__seed0/cpu.csv"
-printf 'start_step,end_step,cpu_s,wall_s\n500000,3000000,2500,3000\n' \
+printf 'start_step,end_step,cpu_s,wall_s\n500000,3000000,2500,3000\n3000000,3000000,0.5,1\n' \
   > "$work/runs/mdpo__Hopper-v4__seed1/cpu.csv"
+# sac seed 2: a process that only evaluated (resumed at its last step) covers no steps.
+printf 'start_step,end_step,cpu_s,wall_s\n1000000,1000000,1.5,2\n' > "$work/runs/sac__Hopper-v4__seed2/cpu.csv"
 "$root/scripts/aggregate" "$work" --out "$work/fig" --budgets 1000000,3000000 > "$work/log" ||
   fail "aggregate: $(tail -1 "$work/log")"
 row=$(grep "^| sac |" "$work/fig/results.md") || fail "no sac row in $(cat "$work/fig/results.md")"
@@ -67,13 +69,13 @@ grep -q "^| mdpo (Hopper-v4) | 0 | 50.0 | 100.0 | 3,000,000 | 100.0 | 76.7 | 100
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
 grep -q "^| mdpo (Hopper-v4) | 1 | 50.0 | 300.0 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 | 0.69 h (from step 500,000) | 1000 |$" \
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
-grep -q "^In CPU time (2 runs' cpu.csv): 5,500,000 env steps in 2.2 h, 696 env steps per CPU second.$" \
+grep -q "^In CPU time (3 runs' cpu.csv): 5,500,000 env steps in 2.2 h, 696 env steps per CPU second.$" \
   "$work/fig/results.md" || fail "CPU time: $(grep '^In CPU' "$work/fig/results.md")"
 # Its header and separator have as many columns as its rows.
 awk -F'|' '/^## Runs/ { on = 1 } on && /^\|/ { n[NF]++ } END { exit length(n) != 1 }' \
   "$work/fig/results.md" || fail "the runs table's columns: $(sed -n '/## Runs/,$p' "$work/fig/results.md")"
 # A run that stopped before a budget has none there.
-grep -q "^| sac (Hopper-v4) | 2 | 10.0 | – | 1,000,000 | 10.0 |" "$work/fig/results.md" ||
+grep -q "^| sac (Hopper-v4) | 2 | 10.0 | – | 1,000,000 | 10.0 | .* | 0.00 h (from step 1,000,000) | – |$" "$work/fig/results.md" ||
   fail "per run, short: $(grep '^| sac (' "$work/fig/results.md")"
 # Student's t quantiles against a table's (4 decimals).
 PYTHONPATH=$root/scripts python3 << 'EOF' || fail "t quantiles"
