@@ -63,8 +63,8 @@ pair=$(grep "^| Hopper-v4 | mdpo | sac | 3,000,000 | last evaluation |" "$work/f
 pair=$(grep "^| Hopper-v4 | mdpo | sac | 3,000,000 | mean of last 10 |" "$work/fig/results.md") ||
   fail "no pair by the last 10: $(cat "$work/fig/results.md")"
 [[ $pair == *"| 2, 2 | -156.7 | "*" (df 1.5) | 0.333 (2/6) |" ]] || fail "pair by the last 10: $pair"
-# Each run's coefficient at its end: the lambda column, though the first row has none.
-# and its CPU time: 3M steps in 5,400 s; seed 1's 2.5M in 2,500 s, from 500k.
+# Each run's coefficient at its end (the lambda column, though the first row has none) and its
+# CPU time: 3M steps in 5,400 s; seed 1's 2.5M in 2,500 s, from 500k.
 grep -q "^| mdpo (Hopper-v4) | 0 | 50.0 | 100.0 | 3,000,000 | 100.0 | 76.7 | 100.0 (3,000,000) | 0.0500 | 1.50 h | 556 |$" \
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
 grep -q "^| mdpo (Hopper-v4) | 1 | 50.0 | 300.0 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 | 0.69 h (from step 500,000) | 1000 |$" \
