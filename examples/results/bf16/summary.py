@@ -21,6 +21,8 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
+sys.path.insert(0, os.path.join(REPO, "scripts"))
+import stats  # noqa: E402  (scripts/stats.py: the mean and its 95% interval, as aggregate's)
 # (fp32 runs, low-precision runs, precision). The bf16 check's MDPO-Auto runs come from a binary
 # before --log-type, so they take the plain log: the paper sweep's first MDPO-Auto runs, which did
 # too (committed as mdpo-auto-plain-log), are their fp32 twins, not the floored q-log runs that
@@ -55,19 +57,11 @@ def returns_at(path):
         return {int(r["env_step"]): float(r["return_mean"]) for r in csv.DictReader(fh)}
 
 
-def mean_ci(xs):
-    n = len(xs)
-    m = sum(xs) / n
-    if n < 2:
-        return m, float("nan")
-    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1))
-    return m, 1.96 * sd / math.sqrt(n)
-
-
 def cell(xs):
     if not xs:
         return "–", None
-    m, h = mean_ci(xs)
+    m, h = stats.mean_ci(xs)
+    h = h if len(xs) > 1 else float("nan")  # one seed has no interval, and no verdict
     return (f"{m:.0f} ± {h:.0f} (n = {len(xs)})" if len(xs) > 1 else f"{m:.0f} (n = 1)"), (m, h)
 
 
