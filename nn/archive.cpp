@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -302,6 +303,23 @@ void TensorArchive::check_finite(const std::string& name, Index rows, Index cols
   Matrix<T> m(rows, cols);
   get(name, m);
   if (!m.allFinite()) fail("tensor '" + name + "' holds NaN or infinity");
+}
+
+bool TensorArchive::all_finite(const std::string& name) const {
+  const Entry& e = entry(name);
+  auto finite = [&](auto zero) {
+    using S = decltype(zero);
+    const std::size_t n = e.data.size() / sizeof(S);
+    for (std::size_t i = 0; i < n; ++i) {
+      S v;
+      std::memcpy(&v, e.data.data() + i * sizeof(S), sizeof(S));
+      if (!std::isfinite(v)) return false;
+    }
+    return true;
+  };
+  if (e.dtype == DType::kF32) return finite(0.0f);
+  if (e.dtype == DType::kF64) return finite(0.0);
+  return true;
 }
 
 template void TensorArchive::check_finite<float>(const std::string&, Index, Index) const;

@@ -42,6 +42,8 @@ class TensorArchive {
   // check(), and FormatError if an entry is NaN or infinite: what a network or optimizer can hold.
   template <class T>
   void check_finite(const std::string& name, Index rows, Index cols) const;
+  // Whether a float or double tensor holds no NaN or infinity (true for integers and strings).
+  bool all_finite(const std::string& name) const;
   // Copies into `out`, which must already have the stored shape.
   template <class T>
   void get(const std::string& name, Matrix<T>& out) const;

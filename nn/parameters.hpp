@@ -2,6 +2,7 @@
 // zeroed, assigned from another set of the same layout and Polyak-averaged, all in place.
 #pragma once
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,6 +43,13 @@ class ParameterSet {
 
   void zero_grad() const {
     for (Param<T>* p : params_) p->zero_grad();
+  }
+
+  // The Euclidean norm of all the gradients together, in double.
+  double grad_norm() const {
+    double s = 0;
+    for (const Param<T>* p : params_) s += p->grad.template cast<double>().squaredNorm();
+    return std::sqrt(s);
   }
 
   // Throws unless `other` lists parameters of the same shapes in the same order.

@@ -216,6 +216,9 @@ const std::vector<Flag>& flags() {
        },
        false, true, true},
       MDPO_INT(checkpoint_freq, "checkpoint-freq", "env steps between checkpoints"),
+      MDPO_INT(keep_checkpoints, "keep-checkpoints",
+               "also keep the last N checkpoints as RUN/checkpoint-<step>.bin (0: only "
+               "checkpoint.bin, the latest)"),
       MDPO_INT(log_freq, "log-freq", "env steps between rows of progress.csv"),
       {"resume", "continue the run in --run-dir from its latest checkpoint",
        [](TrainConfig& c, const std::string& v) { c.resume = one_of("resume", v, kBools); },

@@ -61,6 +61,9 @@ struct TrainConfig {
   // this: SB3's StopTrainingOnRewardThreshold. "none": train for total_timesteps.
   std::optional<double> stop_at_return;
   std::int64_t checkpoint_freq = 50'000;
+  // Besides checkpoint.bin, keep the last N checkpoints as checkpoint-<step>.bin (0: none), to
+  // take a divergence apart from shortly before it.
+  std::int64_t keep_checkpoints = 0;
   std::int64_t log_freq = 1000;
   bool resume = false;
   bool capture_video = false;  // videos of the evaluations' first episodes (RUN/videos/)

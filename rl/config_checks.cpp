@@ -73,7 +73,7 @@ std::vector<std::string> warnings(const TrainConfig& c) {
 
 void check_resume_changes(const TrainConfig& saved, TrainConfig& now) {
   static const std::vector<std::string> allowed = {"total-timesteps", "threads", "checkpoint-freq",
-                                                   "capture-video"};
+                                                   "keep-checkpoints", "capture-video"};
   std::string refused;
   for (const Flag& f : flags()) {
     const std::string name = f.name, was = f.get(saved), is = f.get(now);
@@ -90,8 +90,8 @@ void check_resume_changes(const TrainConfig& saved, TrainConfig& now) {
   if (!refused.empty()) {
     throw UsageError(
         "--resume: these flags differ from the run's config.json: " + refused +
-        "; only total-timesteps, threads, checkpoint-freq and capture-video may change on "
-        "resume");
+        "; only total-timesteps, threads, checkpoint-freq, keep-checkpoints and capture-video may "
+        "change on resume");
   }
 }
 
@@ -123,6 +123,8 @@ void finalize(TrainConfig& c) {
           "--old-policy-interval: must be at most 2000000000");
   require(c.batch_size <= c.buffer_size, "--batch-size: must not exceed --buffer-size");
   require(c.pause_at >= 0, "--pause-at: must not be negative");
+  require(c.keep_checkpoints >= 0 && c.keep_checkpoints <= 1000,
+          "--keep-checkpoints: must be in [0, 1000]");
   require(c.tsallis_q >= 1 && c.tsallis_q <= 2, "--tsallis-q: must be in [1, 2]");
   for (const Index h : c.hidden) {
     require(h <= 100'000, "--hidden: layer sizes must be at most 100000");

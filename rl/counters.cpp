@@ -27,6 +27,22 @@ void each_field(C& k, F&& on_int, G&& on_double) {
   on_double("win_metrics.entropy", k.win_metrics.entropy);
 }
 
+// The window's diagnostics (issue 31), by name. Optional on load: a checkpoint of an older
+// binary has none, and its first window after the resume then starts them afresh.
+template <class C, class F>
+void each_diagnostic(C& k, F&& on_double) {
+  auto& d = k.win_metrics.d;
+  on_double("q_abs_mean", d.q_abs_mean);
+  on_double("q_abs_max", d.q_abs_max);
+  on_double("target_abs_max", d.target_abs_max);
+  on_double("log_std_min", d.log_std_min);
+  on_double("log_std_max", d.log_std_max);
+  on_double("log_term_abs_max", d.log_term_abs_max);
+  on_double("actor_grad_norm", d.actor_grad_norm);
+  on_double("critic_grad_norm", d.critic_grad_norm);
+  on_double("critic_loss_max", d.critic_loss_max);
+}
+
 }  // namespace
 
 void Counters::save(nn::TensorArchive& a) const {
@@ -36,6 +52,10 @@ void Counters::save(nn::TensorArchive& a) const {
       [&](const char* name, double v) {
         a.put(std::string("counters.") + name, Matrix<double>(Matrix<double>::Constant(1, 1, v)));
       });
+  each_diagnostic(*this, [&](const char* name, double v) {
+    a.put(std::string("counters.win_metrics.d.") + name,
+          Matrix<double>(Matrix<double>::Constant(1, 1, v)));
+  });
 }
 
 void Counters::load(const nn::TensorArchive& a, std::int64_t total, std::int64_t eval_freq) {
@@ -47,6 +67,16 @@ void Counters::load(const nn::TensorArchive& a, std::int64_t total, std::int64_t
         a.get(std::string("counters.") + name, m);
         v = m(0);
       });
+  bool diagnostics_finite = true;
+  if (!a.contains("counters.win_metrics.d.q_abs_mean")) k.win_diagnostics_from = k.win_updates;
+  each_diagnostic(k, [&](const char* name, double& v) {
+    const std::string key = std::string("counters.win_metrics.d.") + name;
+    if (!a.contains(key)) return;
+    Matrix<double> m(1, 1);
+    a.get(key, m);
+    v = m(0);
+    diagnostics_finite = diagnostics_finite && std::isfinite(v);
+  });
   // A checksum proves a file intact, not sensible: a step of INT64_MIN ran practically forever.
   auto in = [](std::int64_t v, std::int64_t lo, std::int64_t hi) { return lo <= v && v <= hi; };
   const bool ok = in(k.step, 0, total) && in(k.episodes, 0, k.step) && in(k.updates, 0, k.step) &&
@@ -54,7 +84,7 @@ void Counters::load(const nn::TensorArchive& a, std::int64_t total, std::int64_t
                   in(k.win_episodes, 0, k.episodes) && in(k.win_updates, 0, k.updates) &&
                   std::isfinite(k.episode_return) && std::isfinite(k.win_return_sum) &&
                   std::isfinite(k.win_length_sum) && !std::isinf(k.win_last_return) &&
-                  k.win_metrics.all_finite();
+                  k.win_metrics.all_finite() && diagnostics_finite;
   if (!ok) {
     throw nn::FormatError("checkpoint: counters out of range (step " + std::to_string(k.step) +
                           " of " + std::to_string(total) + ", episodes " +

@@ -21,6 +21,9 @@ struct Counters {
   double win_return_sum = 0, win_length_sum = 0, win_last_return = NAN;
   std::int64_t win_episodes = 0, win_updates = 0;
   UpdateMetrics win_metrics;  // sums
+  // The window's diagnostics cover its updates from this one on: 0, or, resumed from an older
+  // binary's checkpoint that had none, the updates the window had then. Not saved.
+  std::int64_t win_diagnostics_from = 0;
 
   void save(nn::TensorArchive& a) const;
   // Reads every entry; FormatError if one is missing, not finite where it must be, or out of

@@ -48,7 +48,8 @@ Var<T> q_values(Tape<T>& t, nn::MLP<T>& q1, nn::MLP<T>& q2, Var<T> obs, Var<T> a
 
 template <class T>
 Var<T> sac_critic_loss(Tape<T>& t, const Batch<T>& batch, TanhGaussianPolicy<T>& policy,
-                       SacCritics<T> c, T alpha, T gamma, const Matrix<T>& eps_next) {
+                       SacCritics<T> c, T alpha, T gamma, const Matrix<T>& eps_next,
+                       CriticParts<T>* parts) {
   check_batch(batch);
   Var<T> obs = t.input(batch.obs), act = t.input(batch.actions);
   Var<T> next_obs = t.input(batch.next_obs);
@@ -61,7 +62,9 @@ Var<T> sac_critic_loss(Tape<T>& t, const Batch<T>& batch, TanhGaussianPolicy<T>&
   // y = r + gamma (1 - d) (min Qtarg(s', a') - alpha log pi(a'|s')): the entropy term inside
   // the mask (SB3 issue #76).
   Var<T> y = t.input(batch.rewards) + gamma * not_done * (q_next - alpha * next.log_prob);
-  return half_mse(q_values(t, c.q1, c.q2, obs, act), y);
+  Var<T> q = q_values(t, c.q1, c.q2, obs, act);
+  if (parts) *parts = {q, y, {}, {}, next.log_prob};
+  return half_mse(q, y);
 }
 
 template <class T>
@@ -123,7 +126,8 @@ Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& s, const 
 
 template <class T>
 Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>& s,
-                        MdpoCritics<T> c, const MdpoCoefficients<T>& k, T gamma) {
+                        MdpoCritics<T> c, const MdpoCoefficients<T>& k, T gamma,
+                        CriticParts<T>* parts) {
   check_batch(batch);
   Var<T> obs = t.input(batch.obs), act = t.input(batch.actions);
   // [V(s) V_target(s')] as one pair graph (V trained, V_target frozen).
@@ -141,16 +145,18 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
       c.q1_at_sample.id() >= 0 && !c.v_target_q1
           ? ad::minimum(stop_gradient(c.q1_at_sample), q_value(t, tq2, obs, a, Grad::kFrozen))
           : min_pair(q_values(t, tq1, tq2, obs, a, Grad::kFrozen));
-  Var<T> y_v = min_q - k.lambda_ * stop_gradient(q_log(s.log_prob_dims, k.tsallis_q, k.log_type));
-  return half_mse(q_values(t, c.q1, c.q2, obs, act), y_q) +
-         half_mse(ad::slice_cols(v_pair, 0, 1), y_v);
+  Var<T> lq = stop_gradient(q_log(s.log_prob_dims, k.tsallis_q, k.log_type));
+  Var<T> y_v = min_q - k.lambda_ * lq;
+  Var<T> q = q_values(t, c.q1, c.q2, obs, act), v = ad::slice_cols(v_pair, 0, 1);
+  if (parts) *parts = {q, y_q, v, y_v, lq};
+  return half_mse(q, y_q) + half_mse(v, y_v);
 }
 
 #define MDPO_INSTANTIATE(T)                                                                        \
   template Var<T> q_value(Tape<T>&, nn::MLP<T>&, Var<T>, Var<T>, Grad);                            \
   template Var<T> q_values(Tape<T>&, nn::MLP<T>&, nn::MLP<T>&, Var<T>, Var<T>, Grad);              \
   template Var<T> sac_critic_loss(Tape<T>&, const Batch<T>&, TanhGaussianPolicy<T>&,               \
-                                  SacCritics<T>, T, T, const Matrix<T>&);                          \
+                                  SacCritics<T>, T, T, const Matrix<T>&, CriticParts<T>*);         \
   template Var<T> sac_actor_loss(Tape<T>&, Var<T>, const PolicySample<T>&, nn::MLP<T>&,            \
                                  nn::MLP<T>&, T);                                                  \
   template Var<T> entropy_coef_loss(Tape<T>&, ad::Param<T>&, Var<T>, T, CoefLossForm);             \
@@ -158,7 +164,8 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   template Var<T> mdpo_policy_loss(Tape<T>&, Var<T>, const PolicySample<T>&, const PolicyDist<T>&, \
                                    nn::MLP<T>&, const MdpoCoefficients<T>&, Var<T>*);              \
   template Var<T> mdpo_critic_loss(Tape<T>&, const Batch<T>&, const PolicySample<T>&,              \
-                                   MdpoCritics<T>, const MdpoCoefficients<T>&, T);
+                                   MdpoCritics<T>, const MdpoCoefficients<T>&, T,                  \
+                                   CriticParts<T>*);
 MDPO_INSTANTIATE(float)
 MDPO_INSTANTIATE(double)
 

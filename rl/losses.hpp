@@ -20,6 +20,17 @@ template <class T>
 Var<T> q_values(Tape<T>& t, nn::MLP<T>& q1, nn::MLP<T>& q2, Var<T> obs, Var<T> act,
                 Grad grad = Grad::kTrain);
 
+// The nodes of a critic loss that say how a step went (the trainer's diagnostics, issue 31):
+// filled when a loss is given a pointer to them; null nodes are absent.
+template <class T>
+struct CriticParts {
+  Var<T> q;         // [Q1 Q2](s, a) at the batch: B x 2
+  Var<T> target;    // the Q target y: B x 1
+  Var<T> v;         // MDPO: V(s), B x 1
+  Var<T> v_target;  // MDPO: the V target, B x 1
+  Var<T> log_term;  // the target's per-sample log term: log pi(a'|s') (SAC), l_q(a~|s) (MDPO)
+};
+
 // ---- SAC ----
 
 template <class T>
@@ -35,7 +46,8 @@ struct SacCritics {
 // with a' = the policy's sample at s' under eps_next (B x A).
 template <class T>
 Var<T> sac_critic_loss(Tape<T>& t, const Batch<T>& batch, TanhGaussianPolicy<T>& policy,
-                       SacCritics<T> critics, T alpha, T gamma, const Matrix<T>& eps_next);
+                       SacCritics<T> critics, T alpha, T gamma, const Matrix<T>& eps_next,
+                       CriticParts<T>* parts = nullptr);
 
 // mean(alpha log pi(a~|s) - min(Q1, Q2)(s, a~)) for the sample a~ at obs; the critics are
 // used frozen (their gradients are the critic loss's business).
@@ -122,6 +134,7 @@ struct MdpoCritics {
 // with lambda, q and the log type from k.
 template <class T>
 Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>& sample,
-                        MdpoCritics<T> critics, const MdpoCoefficients<T>& k, T gamma);
+                        MdpoCritics<T> critics, const MdpoCoefficients<T>& k, T gamma,
+                        CriticParts<T>* parts = nullptr);
 
 }  // namespace mdpo::rl

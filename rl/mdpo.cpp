@@ -59,16 +59,20 @@ class Mdpo final : public Agent {
     k_.lambda_ = lambda;                                                                    // 2.
     Var<float> q1_at_sample;  // Q1(s, a~): the policy loss's, reused by the V target
     Var<float> policy_loss = mdpo_policy_loss(t, obs, s, old, q1_, k_, &q1_at_sample);
+    CriticParts<float> parts;
     Var<float> value_loss =
         mdpo_critic_loss(t, b, s, {q1_, q2_, v_, v_target_, nullptr, nullptr, q1_at_sample}, k_,
-                         static_cast<float>(c_.gamma));
+                         static_cast<float>(c_.gamma), &parts);
+    UpdateMetrics m;
+    diagnose(m.d, s, parts, value_loss);
     actor_opt_.zero_grad();  // 3.
     t.backward(policy_loss);
+    m.d.actor_grad_norm = policy_params_.grad_norm();
     actor_opt_.step();
     critic_opt_.zero_grad();
     t.backward(value_loss);
+    m.d.critic_grad_norm = value_params_.grad_norm();
     critic_opt_.step();
-    UpdateMetrics m;
     if (c_.auto_coef) {  // 4.
       Var<float> lambda_loss =
           entropy_coef_loss(t, log_lambda_, s.log_prob, target_entropy_, c_.coef_loss_form);
@@ -140,6 +144,7 @@ class Mdpo final : public Agent {
   nn::ParameterSet<float> policy_params_ = policy_.parameters(),
                           old_params_ = old_policy_.parameters();
   nn::ParameterSet<float> v_params_ = v_.parameters(), v_target_params_ = v_target_.parameters();
+  nn::ParameterSet<float> value_params_ = value_params();
   float target_entropy_;
   MdpoCoefficients<float>
       k_;  // c, q, the old-term factor, the regularizer: set once; lambda per step

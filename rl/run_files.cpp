@@ -1,7 +1,14 @@
 #include "rl/run_files.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -22,15 +29,53 @@ std::string num(double v) {
   return buf;
 }
 
+// After entropy: the window's UpdateDiagnostics (rl/agent.hpp), q_abs_mean its mean per update,
+// the others its extremes.
+constexpr const char* kDiagnosticColumns =
+    "q_abs_mean,q_abs_max,target_abs_max,log_std_min,log_std_max,log_term_abs_max,"
+    "actor_grad_norm,critic_grad_norm,critic_loss_max";
+
 }  // namespace
+
+RunFiles::~RunFiles() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
+}
+
+void RunFiles::lock() {
+  if (lock_fd_ >= 0) return;
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir_ + ": " + ec.message());
+  const std::string file = path("lock");
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open " + file + ": " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    char holder[32] = {};
+    const ssize_t n = ::pread(fd, holder, sizeof holder - 1, 0);
+    ::close(fd);
+    if (err != EWOULDBLOCK) {
+      throw std::runtime_error("cannot lock " + file + ": " + std::strerror(err));
+    }
+    std::string pid = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : "";
+    while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+    throw UsageError("--run-dir " + dir_ + ": in use by another mdpo process (pid " +
+                     (pid.empty() ? "unknown" : pid) + "); one writer per run folder");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 ||
+      ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    const int err = errno;
+    ::close(fd);
+    throw std::runtime_error("cannot write " + file + ": " + std::strerror(err));
+  }
+  lock_fd_ = fd;
+}
 
 void RunFiles::start(const std::string& config_json, const std::string& coef, int eval_episodes) {
   if (fs::exists(path("config.json"))) {
     throw UsageError("--run-dir " + dir_ + ": holds a run already (continue it with --resume)");
   }
-  std::error_code ec;
-  fs::create_directories(dir_, ec);
-  if (ec) throw std::runtime_error("cannot create " + dir_ + ": " + ec.message());
   write_headers(config_json, coef, eval_episodes);
 }
 
@@ -45,9 +90,8 @@ void RunFiles::write_headers(const std::string& config_json, const std::string& 
       path("progress.csv"),
       "env_step,episodes,episode_return_mean,episode_return_last,episode_length_mean,"
       "updates,actor_loss,critic_loss," +
-          coef + "," + coef +
-          "_loss,entropy,"
-          "steps_per_second,time_s\n");
+          coef + "," + coef + "_loss,entropy," + kDiagnosticColumns + ",steps_per_second,time_s\n");
+  diagnostics_ = true;
   std::string eval = "env_step,return_mean,return_std";
   for (int k = 0; k < eval_episodes; ++k) eval += ",return_" + std::to_string(k);
   nn::write_file_atomic(path("eval.csv"), eval + "\n");
@@ -69,8 +113,17 @@ void RunFiles::append_progress(const ProgressRow& r) {
     << (r.win_episodes ? num(r.win_length_sum / e) : "") << ',' << r.updates << ','
     << per_update(r.metrics.actor_loss) << ',' << per_update(r.metrics.critic_loss) << ','
     << per_update(r.metrics.coef) << ',' << per_update(r.metrics.coef_loss) << ','
-    << per_update(r.metrics.entropy) << ',' << num(r.steps_per_second) << ',' << num(r.time_s)
-    << '\n';
+    << per_update(r.metrics.entropy);
+  if (diagnostics_) {
+    const UpdateDiagnostics& d = r.metrics.d;
+    const bool any = r.diagnosed_updates > 0;
+    auto cell = [&](double v) { return any ? num(v) : std::string(); };
+    s << ',' << cell(d.q_abs_mean / static_cast<double>(r.diagnosed_updates)) << ','
+      << cell(d.q_abs_max) << ',' << cell(d.target_abs_max) << ',' << cell(d.log_std_min) << ','
+      << cell(d.log_std_max) << ',' << cell(d.log_term_abs_max) << ',' << cell(d.actor_grad_norm)
+      << ',' << cell(d.critic_grad_norm) << ',' << cell(d.critic_loss_max);
+  }
+  s << ',' << num(r.steps_per_second) << ',' << num(r.time_s) << '\n';
   append("progress.csv", s.str());
 }
 
@@ -95,6 +148,30 @@ void RunFiles::save_checkpoint(nn::TensorArchive& a) {
 std::string RunFiles::video_path(const std::string& file) const {
   fs::create_directories(path("videos"));
   return path("videos/" + file);
+}
+
+void RunFiles::keep_checkpoint(std::int64_t step, std::int64_t keep) {
+  const std::string kept = path("checkpoint-" + std::to_string(step) + ".bin");
+  std::error_code ec;
+  fs::remove(kept, ec);
+  fs::create_hard_link(path("checkpoint.bin"), kept, ec);
+  if (ec) fs::copy_file(path("checkpoint.bin"), kept, ec);  // a file system without links
+  if (ec) throw std::runtime_error("cannot keep " + kept + ": " + ec.message());
+  std::vector<std::pair<std::int64_t, fs::path>> all;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("checkpoint-", 0) != 0 || name.size() < 16 ||
+        name.compare(name.size() - 4, 4, ".bin") != 0) {
+      continue;
+    }
+    const std::string digits = name.substr(11, name.size() - 15);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    all.emplace_back(std::stoll(digits), e.path());
+  }
+  std::sort(all.begin(), all.end());
+  for (std::size_t i = 0; i + static_cast<std::size_t>(keep) < all.size(); ++i) {
+    fs::remove(all[i].second, ec);
+  }
 }
 
 bool RunFiles::has_checkpoint() const { return fs::exists(path("checkpoint.bin")); }
@@ -124,6 +201,10 @@ void RunFiles::cut_to_checkpoint(const nn::TensorArchive& a) {
   for (auto [file, key] : kCsvLengths) {
     fs::resize_file(path(file), static_cast<std::uintmax_t>(a.get_int(key)));
   }
+  std::ifstream in(path("progress.csv"));
+  std::string header;
+  std::getline(in, header);
+  diagnostics_ = header.find(",q_abs_mean,") != std::string::npos;
 }
 
 void RunFiles::save_policy(const nn::TensorArchive& a) { a.save(path("policy.bin")); }

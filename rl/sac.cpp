@@ -59,15 +59,19 @@ class Sac final : public Agent {
       alpha_opt_.step();
       m.coef_loss = alpha_loss.item();
     }
+    CriticParts<float> parts;
     Var<float> critic_loss =  // 3.
         sac_critic_loss(t, b, policy_, {q1_, q2_, q1_target_, q2_target_}, alpha,
-                        static_cast<float>(c_.gamma), eps_next);
+                        static_cast<float>(c_.gamma), eps_next, &parts);
+    diagnose(m.d, s, parts, critic_loss);
     critic_opt_.zero_grad();
     t.backward(critic_loss);
+    m.d.critic_grad_norm = critics_.grad_norm();
     critic_opt_.step();
     Var<float> actor_loss = sac_actor_loss(t, obs, s, q1_, q2_, alpha);  // 4.
     actor_opt_.zero_grad();
     t.backward(actor_loss);
+    m.d.actor_grad_norm = policy_params_.grad_norm();
     actor_opt_.step();
     targets_.polyak_update(critics_, static_cast<float>(c_.tau));  // 5.
     m.actor_loss = actor_loss.item();
@@ -124,6 +128,7 @@ class Sac final : public Agent {
   nn::Adam<float> actor_opt_, critic_opt_, alpha_opt_;
   // Lists built once: a gradient step allocates nothing.
   nn::ParameterSet<float> critics_ = critic_params(), targets_;
+  nn::ParameterSet<float> policy_params_ = policy_.parameters();
   float target_entropy_;
   Tape<float> tape_, act_tape_;
 };

@@ -163,9 +163,10 @@ void Trainer::update() {
   noise_.fill_normal(eps_next_);
   const UpdateMetrics m = agent_->update(batch_, eps_, eps_next_);
   stop_if_not_finite(m);
+  UpdateMetrics& s = k_.win_metrics;
+  s.d.merge(m.d, k_.win_updates == k_.win_diagnostics_from);
   ++k_.updates;
   ++k_.win_updates;
-  UpdateMetrics& s = k_.win_metrics;
   s.actor_loss += m.actor_loss;
   s.critic_loss += m.critic_loss;
   s.coef += m.coef;
@@ -174,18 +175,38 @@ void Trainer::update() {
 }
 
 // A NaN or infinity in a loss or coefficient would spread into every network within a step:
-// the run stops at once, naming the step and the quantity, its last checkpoint left intact.
+// the run stops at once, naming the step and the first non-finite quantity in the order the
+// step computes them (the target's log term, the targets, the Q values, the critic loss and its
+// gradient, the policy loss and its gradient, the coefficient), with the loss it belongs to.
+// Its last checkpoint, written before this step, is left intact.
 void Trainer::stop_if_not_finite(const UpdateMetrics& m) const {
-  for (auto [name, v] : {std::pair<const char*, double>{"actor loss", m.actor_loss},
-                         {"critic loss", m.critic_loss},
-                         {agent_->coef_name(), m.coef},
-                         {"coefficient loss", m.coef_loss}}) {
-    if (!std::isfinite(v)) {
-      throw Diverged("step " + std::to_string(k_.step) + ": the " + name + " is " +
-                     (std::isnan(v) ? "nan" : "infinite") +
-                     "; stopped (the last checkpoint is intact)");
+  const UpdateDiagnostics& d = m.d;
+  const std::pair<const char*, double> order[] = {
+      {"critic loss's log term", d.log_term_abs_max},
+      {"critic loss's target (max |y|)", d.target_abs_max},
+      {"critic loss's Q(s, a) (max |Q|)", d.q_abs_max},
+      {"critic loss", m.critic_loss},
+      {"critic loss's gradient norm", d.critic_grad_norm},
+      {"policy's log sigma", d.log_std_max - d.log_std_min},
+      {"actor loss", m.actor_loss},
+      {"actor loss's gradient norm", d.actor_grad_norm},
+      {agent_->coef_name(), m.coef},
+      {"coefficient loss", m.coef_loss}};
+  for (const auto& [what, v] : order) {
+    if (std::isfinite(v)) continue;
+    std::string name = what;
+    if (&what == &order[0].first) {  // say which log term
+      name += c_.algo == Algo::kSac ? " log pi(a'|s') (max |.|)" : " l_q(a~|s) (max |.|)";
     }
+    throw Diverged("step " + std::to_string(k_.step) + ": the " + name + " is " +
+                   (std::isnan(v) ? "nan" : "infinite") + "; stopped (" + kept_checkpoint() + ")");
   }
+}
+
+std::string Trainer::kept_checkpoint() const {
+  return last_checkpoint_step_ < 0 ? std::string("no checkpoint was written yet")
+                                   : "the last checkpoint, at step " +
+                                         std::to_string(last_checkpoint_step_) + ", is intact";
 }
 
 double Trainer::elapsed() const {
@@ -207,6 +228,7 @@ void Trainer::log_row() {
                   k_.win_last_return,
                   k_.win_updates,
                   k_.win_metrics,
+                  k_.win_updates - k_.win_diagnostics_from,
                   sps,
                   elapsed_before_ + e};
   files_.append_progress(row);

@@ -2,6 +2,7 @@
 // the final policy. Every write is atomic (rl/run_files.hpp); a resume loads and checks the whole
 // checkpoint before it touches a file.
 #include <filesystem>
+#include <string>
 
 #include "rl/config.hpp"
 #include "rl/trainer_run.hpp"
@@ -11,6 +12,7 @@ namespace mdpo::rl::detail {
 namespace fs = std::filesystem;
 
 void Trainer::begin() {
+  files_.lock();  // first: the checks below and every write are this process's alone
   remove_stale_temporaries();
   if (c_.resume && !files_.has_checkpoint() && fs::exists(files_.path("config.json")) &&
       !fs::exists(files_.path("policy.bin"))) {
@@ -55,6 +57,14 @@ std::array<std::pair<const char*, nn::Rng*>, 3> Trainer::rngs() {
 void Trainer::checkpoint() {
   nn::TensorArchive a;
   agent_->save(a);
+  // A step can leave a parameter non-finite before any loss shows it: such a state is never
+  // written over the last good checkpoint.
+  for (const std::string& name : a.names()) {
+    if (!a.all_finite(name)) {
+      throw Diverged("step " + std::to_string(k_.step) + ": the parameter " + name +
+                     " is nan or infinite; stopped (" + kept_checkpoint() + ")");
+    }
+  }
   buffer_.save(a, "replay");
   save_env_state(a, "env", env_->capture());
   for (auto [name, rng] : rngs()) save_rng(a, std::string("rng.") + name, *rng);
@@ -68,6 +78,8 @@ void Trainer::checkpoint() {
   a.put<double>("time_s", Matrix<double>::Constant(1, 1, elapsed_before_ + elapsed()));
   put_policy_meta(a, c_, env_->obs_dim(), env_->act_dim());
   files_.save_checkpoint(a);  // records the CSV lengths and renames into place
+  last_checkpoint_step_ = k_.step;
+  if (c_.keep_checkpoints > 0) files_.keep_checkpoint(k_.step, c_.keep_checkpoints);
 }
 
 void Trainer::resume() {
@@ -93,6 +105,7 @@ void Trainer::resume() {
   a.get("time_s", time);
   elapsed_before_ = time(0);
   files_.cut_to_checkpoint(a);  // everything loaded: only now are the files touched
+  last_checkpoint_step_ = k_.step;
   if (c_.config_changed) nn::write_file_atomic(files_.path("config.json"), config_json(c_));
   log_ << "resuming " << c_.run_dir << " at step " << k_.step << "\n";
 }

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <memory>
 #include <ostream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -27,6 +28,7 @@ class Trainer {
   void env_step();
   void update();
   void stop_if_not_finite(const UpdateMetrics& m) const;
+  std::string kept_checkpoint() const;  // what a stopped run says of its last checkpoint
   double elapsed() const;
   void log_row();
   void progress_line(const ProgressRow& row);
@@ -59,6 +61,7 @@ class Trainer {
   double elapsed_before_ = 0;
   std::chrono::steady_clock::time_point started_;
   std::int64_t last_log_step_ = 0;
+  std::int64_t last_checkpoint_step_ = -1;  // -1: none yet
   double last_log_time_ = 0;
 };
 

@@ -47,6 +47,8 @@ target_link_libraries(rl_tests PRIVATE mdpo::rl doctest::doctest)
 mdpo_discover_tests(rl_tests)
 add_test(NAME "mdpo: bad input gets a one-line error and exit status 2"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_cli.sh $<TARGET_FILE:mdpo>)
+add_test(NAME "mdpo: one writer per run folder (a second train beside a live run exits 2)"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_lock.sh $<TARGET_FILE:mdpo>)
 add_test(NAME "robustness: kills, signals, damaged and crafted files, bad input (scripts/robustness --quick)"
   COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/robustness --quick --mdpo $<TARGET_FILE:mdpo>)
 add_test(NAME "mdpo: starts the best variant for this CPU found beside it (x86-64-v4, v3)"
@@ -95,6 +97,9 @@ add_test(NAME "sweep: --until pauses every run at a step, the next stage takes t
 add_test(NAME "sweep: a run failed with exit status 2 is settled, retried only with --retry-failed"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_failed.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_failed)
+add_test(NAME "sweep: one runner per sweep folder; a copied line is not run twice; status only reads"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_one_runner.sh $<TARGET_FILE:mdpo>
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_one_runner)
 add_test(NAME "sweep: restore takes runs finished elsewhere as finished, the rest run from step 0"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_restore.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_restore)

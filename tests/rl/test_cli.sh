@@ -50,7 +50,7 @@ run=$(mktemp -d)/run
 "$mdpo" train --algo sac --env InvertedPendulum-v4 --total-timesteps 300 --learning-starts 100 \
   --eval-freq 300 --eval-episodes 1 --hidden 16,16 --batch-size 32 --seed 11 --run-dir "$run" > /dev/null 2>&1
 before=$(cat "$run/progress.csv" "$run/eval.csv" | md5sum)
-expect 2 "mdpo: --resume: these flags differ from the run's config.json: seed (saved 11, given 99), gamma (saved 0.99, given 0.5); only total-timesteps, threads, checkpoint-freq and capture-video may change on resume" \
+expect 2 "mdpo: --resume: these flags differ from the run's config.json: seed (saved 11, given 99), gamma (saved 0.99, given 0.5); only total-timesteps, threads, checkpoint-freq, keep-checkpoints and capture-video may change on resume" \
   train --run-dir "$run" --resume --gamma 0.5 --seed 99
 [[ $(cat "$run/progress.csv" "$run/eval.csv" | md5sum) == "$before" ]] || { echo "a refused resume changed the CSVs"; fail=1; }
 "$mdpo" train --run-dir "$run" --resume --total-timesteps 400 > /dev/null 2>&1 || { echo "raising --total-timesteps on resume failed"; fail=1; }

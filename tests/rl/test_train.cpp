@@ -91,6 +91,71 @@ TEST_CASE("train: two runs with the same seed write identical CSVs (wall clock a
   }
 }
 
+TEST_CASE("train: progress.csv's diagnostics say how the window's updates went") {
+  for (const char* algo : {"sac", "mdpo"}) {
+    CAPTURE(algo);
+    const std::string dir = temp_dir(std::string("diagnostics_") + algo);
+    train(small(algo, dir, 1200), quiet);
+    std::ifstream in(dir + "/progress.csv");
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    std::stringstream hs(line);
+    for (std::string cell; std::getline(hs, cell, ',');) header.push_back(cell);
+    auto col = [&](const std::string& name) {
+      const auto it = std::find(header.begin(), header.end(), name);
+      REQUIRE(it != header.end());
+      return static_cast<std::size_t>(it - header.begin());
+    };
+    REQUIRE(header.back() == "time_s");  // the wall-clock columns stay last
+    int rows = 0;
+    while (std::getline(in, line)) {
+      std::vector<std::string> v;
+      std::stringstream ls(line);
+      for (std::string cell; std::getline(ls, cell, ',');) v.push_back(cell);
+      REQUIRE(v.size() == header.size());
+      if (v[col("updates")].empty() || v[col("updates")] == "0") {
+        CHECK(v[col("q_abs_max")].empty());  // no update, nothing to report
+        continue;
+      }
+      auto x = [&](const char* name) { return std::stod(v[col(name)]); };
+      ++rows;
+      CHECK(x("q_abs_mean") > 0);
+      CHECK(x("q_abs_mean") <= x("q_abs_max"));
+      CHECK(x("target_abs_max") > 0);
+      CHECK(x("log_std_min") >= -20);
+      CHECK(x("log_std_min") <= x("log_std_max"));
+      CHECK(x("log_std_max") <= 2);
+      CHECK(x("log_term_abs_max") > 0);
+      CHECK(x("actor_grad_norm") > 0);
+      CHECK(x("critic_grad_norm") > 0);
+      CHECK(x("critic_loss_max") >= x("critic_loss") * (1 - 1e-6));  // the max bounds the mean
+    }
+    CHECK(rows >= 4);
+    fs::remove_all(dir);
+  }
+}
+
+TEST_CASE("train: --keep-checkpoints N keeps the last N checkpoints beside checkpoint.bin") {
+  const std::string dir = temp_dir("keep");
+  train(small("sac", dir, 1500, {"--checkpoint-freq", "300", "--keep-checkpoints", "2"}), quiet);
+  std::vector<std::string> kept;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("checkpoint-", 0) == 0) kept.push_back(name);
+  }
+  std::sort(kept.begin(), kept.end());
+  CHECK(kept == std::vector<std::string>{"checkpoint-1200.bin", "checkpoint-1500.bin"});
+  // Each is the whole checkpoint of its own step.
+  const std::string again = temp_dir("keep_again");
+  fs::copy(dir, again);
+  fs::rename(again + "/checkpoint-1200.bin", again + "/checkpoint.bin");
+  nn::TensorArchive a = nn::TensorArchive::load(again + "/checkpoint.bin");
+  CHECK(a.get_int("counters.step") == 1200);
+  fs::remove_all(dir);
+  fs::remove_all(again);
+}
+
 TEST_CASE("train: mdpo train runs and evaluates on every task") {
   std::vector<std::string> ids = env::env_ids();
   ids.push_back("Ant-v4:use_contact_forces=true");
@@ -337,11 +402,42 @@ TEST_CASE("train: a loss that turns NaN or infinite stops the run at once, namin
   TrainConfig c = small("sac", dir, 1500);
   c.q_lr = 1e30;  // the critics blow up within a few updates
   CHECK_THROWS_WITH_AS(train(c, quiet),
-                       doctest::Contains("; stopped (the last checkpoint is intact)"), Diverged);
+                       doctest::Contains("; stopped (no checkpoint was written yet)"), Diverged);
   std::ifstream in(dir + "/progress.csv");
   const std::string csv((std::istreambuf_iterator<char>(in)), {});
   CHECK(csv.find(",nan,") == std::string::npos);  // it stopped before writing one
   fs::remove_all(dir);
+}
+
+TEST_CASE(
+    "train: a diverged run names the first non-finite quantity and keeps its last good "
+    "checkpoint") {
+  for (const char* algo : {"sac", "mdpo"}) {
+    CAPTURE(algo);
+    const std::string dir = temp_dir(std::string("diverge_kept_") + algo);
+    TrainConfig c = small(algo, dir, 1500, {"--checkpoint-freq", "300"});
+    c.q_lr = 1e30;  // the critics blow up in the first updates after step 300
+    std::string first;
+    try {
+      train(c, quiet);
+    } catch (const Diverged& e) {
+      first = e.what();
+    }
+    // The critics' first step makes them non-finite. SAC's actor loss, computed after that step
+    // from the new critics, shows it first; MDPO computes both losses before its steps, so in
+    // its next update the V target, min(Q1, Q2) of the new critics, goes first: before the
+    // critic loss that averages it.
+    const std::string want = std::string(algo) == "sac"
+                                 ? ": the actor loss is "
+                                 : ": the critic loss's target (max |y|) is ";
+    CHECK_MESSAGE(first.find(want) != std::string::npos, first);
+    CHECK(first.find("; stopped (the last checkpoint, at step 300, is intact)") !=
+          std::string::npos);
+    // That checkpoint is the one before the first update: finite, and it resumes to the same stop.
+    c.resume = true;
+    CHECK_THROWS_WITH_AS(train(c, quiet), first.c_str(), Diverged);
+    fs::remove_all(dir);
+  }
 }
 
 // The step of the first evaluation (every 2,000 steps, 5 episodes) of an InvertedPendulum-v4 run
