@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The Slurm runner on a real single-machine cluster (scripts/slurm-local start; .ci/run starts
-# it): a job array of 4 runs finishes with complete outputs; a run stopped by SIGTERM (what
-# --signal sends before the time limit) is resumed from its checkpoint by a resubmission, which
-# leaves the finished runs alone; a last resubmission has nothing to do.
+# it): a job array of 4 runs finishes with complete outputs; a second submission (or a local
+# runner) into the folder while the array is live is refused, so no run runs twice; a run stopped
+# by SIGTERM (what --signal sends before the time limit) is resumed from its checkpoint by a
+# resubmission, which leaves the finished runs alone; a last resubmission has nothing to do.
 # Exits 77 (skipped) when no cluster answers, unless CI=true: there it must.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -28,6 +29,14 @@ wait_job() {  # job id: waits until no task of it is queued or running
 
 "$root/scripts/sweep" slurm "$here/tiny.json" --dir "$d" --max-parallel 2 > "$work/submit1.log"
 job=$(cat "$d/slurm/last_job")
+for runner in slurm local; do
+  set +e
+  err=$("$root/scripts/sweep" $runner "$here/tiny.json" --dir "$d" 2>&1 > /dev/null)
+  status=$?
+  set -e
+  [[ $status -eq 2 && $err == *"Slurm job array $job has runs queued or running in it; one runner per sweep folder"* ]] ||
+    { echo "FAIL: $runner beside live array $job: status $status, [$err]"; exit 1; }
+done
 # Stop array task 3 as the time-limit warning would, once it has a checkpoint.
 for _ in $(seq 600); do
   ls "$d"/runs/mdpo-auto*seed1/checkpoint.bin > /dev/null 2>&1 && break
@@ -46,6 +55,11 @@ if [[ $stopped != 0 ]]; then
   grep -q "resuming" "$d/logs/3.log" || { echo "FAIL: run 3 did not resume"; exit 1; }
 fi
 check_outputs "$d"
+for run in "$d"/runs/*/; do
+  for csv in eval progress; do
+    [[ -z $(cut -d, -f1 "$run/$csv.csv" | sort | uniq -d) ]] || { echo "FAIL: $run$csv.csv has a step twice"; exit 1; }
+  done
+done
 while read -r mtime path; do
   [[ $(stat -c '%Y' "$path") == "$mtime" ]] || { echo "FAIL: finished run redone: $path"; exit 1; }
 done < "$work/policies_before"
