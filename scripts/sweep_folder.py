@@ -231,7 +231,9 @@ def restore(d, src, commit):
             ours = flag_of(argv, flag)
             if ours is not None and ours != str(settings.get(key)):
                 fail(f"{from_dir}: {key} {settings.get(key)}, but this sweep's run has {ours}")
-        if commit and made_by != commit:
+        # A build of a checkout names its commit by 12 hex digits, a pinned one by 40.
+        if commit and not (len(made_by) >= 7 and (commit.startswith(made_by) or
+                                                  made_by.startswith(commit))):
             print(f"sweep: {name}: made by {made_by}, not {commit}: not restored")
             continue
         failed = os.path.join(from_dir, "failed")

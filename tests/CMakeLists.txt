@@ -100,6 +100,9 @@ add_test(NAME "sweep: a run failed with exit status 2 is settled, retried only w
 add_test(NAME "sweep: one runner per sweep folder; a copied line is not run twice; status only reads"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_one_runner.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_one_runner)
+add_test(NAME "sweep: scripts/experiment starts, pauses, stops, resumes, aggregates and restores an experiment"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_experiment.sh $<TARGET_FILE:mdpo>
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_experiment)
 add_test(NAME "sweep: restore takes runs finished elsewhere as finished, the rest run from step 0"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_restore.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_restore)

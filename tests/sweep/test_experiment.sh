@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# scripts/experiment, the one runner of long experiments, on a small one (tests/sweep/tiny.json
+# in a stage to 2000 steps, then to 4000): start runs it in the background; pause freezes and
+# continue thaws its processes; stop (SIGTERM) checkpoints every run and start resumes them;
+# aggregate copies the runs' small files and draws the figures into its results folder; on a
+# "new machine" (its folder gone) start restores the committed runs as finished and runs nothing.
+#   tests/sweep/test_experiment.sh MDPO WORK
+set -euo pipefail
+source "$(dirname "$0")/common.sh"
+export MDPO_EXPERIMENTS=$work/machine MDPO_EXPERIMENT_BINARY=$MDPO
+exp=$work/tiny-exp.json
+cat > "$exp" <<JSON
+{"sweep": "tests/sweep/tiny.json", "commit": "$(git -C "$root" rev-parse HEAD)",
+ "results": "$work/results", "stage": 2000,
+ "aggregate": [{"out": "figures", "budgets": [2000, 4000]}]}
+JSON
+x() { "$root/scripts/experiment" "$@"; }
+d=$MDPO_EXPERIMENTS/mdpo-tiny-exp
+trap 'x stop "$exp" > /dev/null 2>&1 || true' EXIT  # a failed test leaves nothing running
+alive() { [[ -f $d/pgid ]] && kill -0 -- "-$(cat "$d/pgid")" 2> /dev/null; }
+
+x start "$exp" --jobs 2 > "$work/start1.log"
+for _ in $(seq 600); do ls "$d"/sweep/runs/*/checkpoint.bin > /dev/null 2>&1 && break; sleep 0.05; done
+x pause "$exp" > /dev/null
+sleep 0.5
+states=$(ps -o stat= -p "$(pgrep -d, -g "$(cat "$d/pgid")")" | cut -c1 | sort -u | tr -d '\n')
+[[ $states == T ]] || fail "paused, its processes are in states [$states]"
+x continue "$exp" > /dev/null
+x stop "$exp" | grep -q "every run checkpointed" || fail "stop did not say it stopped"
+alive && fail "still running after stop"
+x status "$exp" > "$work/status1.log"
+grep -Eq "unfinished|paused|finished" "$work/status1.log" || fail "status: $(cat "$work/status1.log")"
+
+x start "$exp" --jobs 2 > /dev/null
+for _ in $(seq 1200); do alive || break; sleep 0.1; done
+alive && fail "not finished after 120 s"
+x status "$exp" | tail -1 | grep -q "^4/4 finished" || { cat $d/sweep/logs/*.log | grep -v ^step; fail "not all finished: $(x status "$exp" | tail -1)"; }
+grep -q -- "--until 2000" "$d/run.log" 2> /dev/null || grep -q "to step 2000" "$d/run.log" ||
+  fail "no stage to 2000 in the log"
+x aggregate "$exp" > /dev/null
+[[ $(ls "$work/results/runs" | wc -l) -eq 4 ]] || fail "aggregate copied $(ls "$work/results/runs" | wc -l) runs"
+for f in config.json progress.csv eval.csv cpu.csv; do
+  [[ -f $work/results/runs/sac__InvertedPendulum-v4__seed0/$f ]] || fail "no $f in the results"
+done
+ls "$work/results/runs"/*/checkpoint.bin > /dev/null 2>&1 && fail "a checkpoint went into the results"
+[[ -f $work/results/figures/returns.png && -f $work/results/figures/results.md ]] || fail "no figures"
+
+# A new machine: the folder is gone; the committed runs come back as finished (restore takes
+# those of the experiment's commit: the one the test's binary was built at).
+made_by=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['mdpo']['git_commit'])" \
+  "$work/results/runs/sac__InvertedPendulum-v4__seed0/config.json")
+full=$(git -C "$root" rev-parse "$made_by" 2> /dev/null) || fail "the binary's commit $made_by is not in the repository"
+sed -i "s/\"commit\": \"[0-9a-f]*\"/\"commit\": \"$full\"/" "$exp"
+rm -rf "$MDPO_EXPERIMENTS"
+x start "$exp" --jobs 2 > "$work/start3.log"
+grep -q "4 runs restored" "$work/start3.log" || fail "restore: $(cat "$work/start3.log")"
+for _ in $(seq 300); do alive || break; sleep 0.1; done
+x status "$exp" | tail -1 | grep -q "^4/4 finished" || fail "after restore: $(x status "$exp" | tail -1)"
+echo "experiment: started, paused, continued, stopped, resumed, aggregated, restored"
