@@ -27,11 +27,16 @@ run sac 1 3000000 14400 100 400 500
 run sac 2 1000000 1800 10
 # mdpo: seeds 0 and 1 reach 3M (finals 100 and 300, 1 h each), with a lambda column that is
 # empty before the first update, as mdpo's progress.csv is.
+# Their critic losses: seed 0's file has the window maxima (critic_loss_max), whose largest
+# after 100k is 5e4 (the 9e21 at 50k is the first updates' transient); seed 1's has only the
+# window means, the largest after 100k 700.
 for s in 0 1; do
   run mdpo $s 3000000 3600 50 80 $((100 + 200 * s))
-  printf 'env_step,lambda,time_s\n1000,,0.1\n3000000,0.05,3600\n' \
-    > "$work/runs/mdpo__Hopper-v4__seed$s/progress.csv"
 done
+printf 'env_step,lambda,critic_loss,critic_loss_max,time_s\n1000,,,,0.1\n50000,0.05,9e20,9e21,10\n2000000,0.05,12,5e4,2000\n3000000,0.05,8,30,3600\n' \
+  > "$work/runs/mdpo__Hopper-v4__seed0/progress.csv"
+printf 'env_step,lambda,critic_loss,time_s\n1000,,,0.1\n150000,0.05,700,100\n3000000,0.05,9,3600\n' \
+  > "$work/runs/mdpo__Hopper-v4__seed1/progress.csv"
 # CPU time (scripts/sweep's cpu.csv): seed 0 in two processes from step 0, seed 1 recorded
 # from 500k on only, and then a process that only evaluated.
 printf 'start_step,end_step,cpu_s,wall_s\n0,1000000,1800,2000\n1000000,3000000,3600,9000\n' \
@@ -63,11 +68,12 @@ pair=$(grep "^| Hopper-v4 | mdpo | sac | 3,000,000 | last evaluation |" "$work/f
 pair=$(grep "^| Hopper-v4 | mdpo | sac | 3,000,000 | mean of last 10 |" "$work/fig/results.md") ||
   fail "no pair by the last 10: $(cat "$work/fig/results.md")"
 [[ $pair == *"| 2, 2 | -156.7 | "*" (df 1.5) | 0.333 (2/6) |" ]] || fail "pair by the last 10: $pair"
-# Each run's coefficient at its end (the lambda column, though the first row has none) and its
-# CPU time: 3M steps in 5,400 s; seed 1's 2.5M in 2,500 s, from 500k.
-grep -q "^| mdpo (Hopper-v4) | 0 | 50.0 | 100.0 | 3,000,000 | 100.0 | 76.7 | 100.0 (3,000,000) | 0.0500 | 1.50 h | 556 |$" \
+# Each run's coefficient at its end (the lambda column, though the first row has none), its
+# largest critic loss after 100k, and its CPU time: 3M steps in 5,400 s; seed 1's 2.5M in
+# 2,500 s, from 500k.
+grep -q "^| mdpo (Hopper-v4) | 0 | 50.0 | 100.0 | 3,000,000 | 100.0 | 76.7 | 100.0 (3,000,000) | 0.0500 | 5e+04 | 1.50 h | 556 |$" \
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
-grep -q "^| mdpo (Hopper-v4) | 1 | 50.0 | 300.0 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 | 0.69 h (from step 500,000) | 1000 |$" \
+grep -q "^| mdpo (Hopper-v4) | 1 | 50.0 | 300.0 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 | 700 (window mean) | 0.69 h (from step 500,000) | 1000 |$" \
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
 grep -q "^In CPU time (3 runs' cpu.csv): 5,500,000 env steps in 2.2 h, 696 env steps per CPU second.$" \
   "$work/fig/results.md" || fail "CPU time: $(grep '^In CPU' "$work/fig/results.md")"
@@ -75,7 +81,7 @@ grep -q "^In CPU time (3 runs' cpu.csv): 5,500,000 env steps in 2.2 h, 696 env s
 awk -F'|' '/^## Runs/ { on = 1 } on && /^\|/ { n[NF]++ } END { exit length(n) != 1 }' \
   "$work/fig/results.md" || fail "the runs table's columns: $(sed -n '/## Runs/,$p' "$work/fig/results.md")"
 # A run that stopped before a budget has none there.
-grep -q "^| sac (Hopper-v4) | 2 | 10.0 | – | 1,000,000 | 10.0 | .* | 0.00 h (from step 1,000,000) | – |$" "$work/fig/results.md" ||
+grep -q "^| sac (Hopper-v4) | 2 | 10.0 | – | 1,000,000 | 10.0 | .* | – | 0.00 h (from step 1,000,000) | – |$" "$work/fig/results.md" ||
   fail "per run, short: $(grep '^| sac (' "$work/fig/results.md")"
 # Student's t quantiles against a table's (4 decimals).
 PYTHONPATH=$root/scripts python3 << 'EOF' || fail "t quantiles"
