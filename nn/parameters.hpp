@@ -45,10 +45,12 @@ class ParameterSet {
     for (Param<T>* p : params_) p->zero_grad();
   }
 
-  // The Euclidean norm of all the gradients together, in double.
+  // The Euclidean norm of all the gradients together: each parameter's sum of squares in T
+  // (Eigen's vectorized reduction: a cast to double per entry cost 3-4% of a SAC update),
+  // summed across parameters in double.
   double grad_norm() const {
     double s = 0;
-    for (const Param<T>* p : params_) s += p->grad.template cast<double>().squaredNorm();
+    for (const Param<T>* p : params_) s += static_cast<double>(p->grad.squaredNorm());
     return std::sqrt(s);
   }
 
