@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -20,6 +21,25 @@ const MujocoEnv& mujoco_env_of(const Env& env) {
   const auto* m = dynamic_cast<const MujocoEnv*>(&env);
   if (!m) throw std::invalid_argument(env.id() + ": not a MuJoCo task, nothing to render");
   return *m;
+}
+
+// A plane's size only sets how far MuJoCo draws it (its collision is infinite): a body that runs
+// past the edge (HalfCheetah passes Gym's 40 m within an episode) would move through empty space.
+// So each horizontal plane of the model is drawn centred under the camera, shifted by whole
+// periods of its texture so that the pattern stays where it is in the world. Drawing only: the
+// model and its dynamics are untouched.
+void follow_floor(mjvScene& scene) {
+  const float* eye = scene.camera[0].pos;
+  for (int i = 0; i < scene.ngeom; ++i) {
+    mjvGeom& g = scene.geoms[i];
+    if (g.type != mjGEOM_PLANE || g.objtype != mjOBJ_GEOM || g.mat[8] < 0.999f) continue;
+    for (int axis = 0; axis < 2; ++axis) {
+      const float period = g.texrepeat[axis] > 0 ? 2 * g.size[axis] / g.texrepeat[axis] : 0;
+      float shift = eye[axis] - g.pos[axis];
+      if (period > 0) shift = period * std::round(shift / period);
+      g.pos[axis] += shift;
+    }
+  }
 }
 
 }  // namespace
@@ -162,6 +182,7 @@ const Frame& Renderer::render(const std::string& left, const std::string& right)
   g.make_current();
   const mjrRect viewport = {0, 0, frame_.width, frame_.height};
   mjv_updateScene(g.model, env_.data(), &g.option, nullptr, &g.camera, mjCAT_ALL, &g.scene);
+  follow_floor(g.scene);
   mjr_render(viewport, &g.scene, &g.mjr);
   if (!left.empty() || !right.empty()) {
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, left.c_str(), right.c_str(), &g.mjr);

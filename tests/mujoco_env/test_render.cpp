@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <mujoco/mujoco.h>
+
 #include "mujoco_env/mujoco_base.hpp"
 #include "mujoco_env/render.hpp"
 
@@ -53,6 +55,21 @@ TEST_CASE("render: a Walker2d frame shows the floor and the body, not a blank im
   CHECK(c.body > 240 * 240 / 100);  // the walker: a thin figure, ~2% of the frame
   CHECK(c.body < 240 * 240 / 4);
   CHECK(c.floor_dark > quarter / 10);  // both kinds of square of the checker floor
+  CHECK(c.floor_light > quarter / 10);
+}
+
+TEST_CASE("render: a HalfCheetah 100 m out still runs on a drawn floor (the plane follows)") {
+  auto e = make_env("HalfCheetah-v4");
+  e->reset(0);
+  auto* m = dynamic_cast<MujocoEnv*>(e.get());
+  REQUIRE(m);
+  m->data()->qpos[0] = 100;           // past the plane's drawn half-size, 40 m
+  mj_forward(m->model(), m->data());  // the tracking camera follows the torso
+  Renderer r(*e, 240, 240);
+  const Counts c = count(r.render());
+  MESSAGE("floor " << c.floor_dark << " dark " << c.floor_light << " light");
+  const int quarter = 240 * 240 / 4;
+  CHECK(c.floor_dark > quarter / 10);  // both kinds of square, as at the start
   CHECK(c.floor_light > quarter / 10);
 }
 
