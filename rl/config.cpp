@@ -235,6 +235,21 @@ const std::vector<Flag>& flags() {
        "never; not saved in config.json)",
        [](TrainConfig& c, const std::string& v) { c.pause_at = to_int("pause-at", v); },
        [](const TrainConfig& c) { return std::to_string(c.pause_at); }, false, false},
+      {"probe-steps",
+       "FROM:TO: the updates at these env steps write one row per sample of their batch to "
+       "RUN/probe.csv (the critics, targets, log terms and the policy's sample: take a spike "
+       "apart); not saved in config.json",
+       [](TrainConfig& c, const std::string& v) {
+         const auto colon = v.find(':');
+         if (colon == std::string::npos) bad_value("probe-steps", "FROM:TO", v);
+         c.probe_from = to_int("probe-steps", v.substr(0, colon));
+         c.probe_to = to_int("probe-steps", v.substr(colon + 1));
+         if (c.probe_from < 0 || c.probe_to < c.probe_from) bad_value("probe-steps", "FROM:TO", v);
+       },
+       [](const TrainConfig& c) {
+         return std::to_string(c.probe_from) + ":" + std::to_string(c.probe_to);
+       },
+       false, false},
       {"hidden", "hidden layer sizes of every network, comma-separated",
        [](TrainConfig& c, const std::string& v) { c.hidden = parse_hidden(v); },
        [](const TrainConfig& c) { return hidden_text(c.hidden); }, false, true, true},

@@ -70,6 +70,9 @@ struct TrainConfig {
   // Not a setting (never saved, so a resumed run goes on to total_timesteps): stop at this
   // step with a checkpoint and exit 0 as paused; 0 = never. Staged sweeps use it.
   std::int64_t pause_at = 0;
+  // Not a setting either: the env steps FROM:TO whose updates write one row per sample of their
+  // batch to RUN/probe.csv (rl/diagnostics.hpp); 0:0 = none.
+  std::int64_t probe_from = 0, probe_to = 0;
   std::vector<Index> hidden = {256, 256};
   LogStdBound log_std_bound = LogStdBound::kClamp;
   double squash_eps = 0;  // of log pi's squash term: 0 exact, else log(1 - a^2 + eps)

@@ -65,6 +65,7 @@ class Mdpo final : public Agent {
                          static_cast<float>(c_.gamma), &parts);
     UpdateMetrics m;
     diagnose(m.d, s, parts, value_loss);
+    if (probe) write_probe(*probe, b, s, parts);
     actor_opt_.zero_grad();  // 3.
     t.backward(policy_loss);
     m.d.actor_grad_norm = policy_params_.grad_norm();

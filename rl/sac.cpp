@@ -64,6 +64,7 @@ class Sac final : public Agent {
         sac_critic_loss(t, b, policy_, {q1_, q2_, q1_target_, q2_target_}, alpha,
                         static_cast<float>(c_.gamma), eps_next, &parts);
     diagnose(m.d, s, parts, critic_loss);
+    if (probe) write_probe(*probe, b, s, parts);
     critic_opt_.zero_grad();
     t.backward(critic_loss);
     m.d.critic_grad_norm = critics_.grad_norm();

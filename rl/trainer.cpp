@@ -161,7 +161,19 @@ void Trainer::update() {
   buffer_.sample(replay_, c_.batch_size, c_.timeout_terminal, batch_);
   noise_.fill_normal(eps_);
   noise_.fill_normal(eps_next_);
+  const bool probing = c_.probe_to > 0 && k_.step >= c_.probe_from && k_.step <= c_.probe_to;
+  if (probing) {
+    if (!probe_out_.is_open()) {
+      const bool fresh = !fs::exists(files_.path("probe.csv"));
+      probe_out_.open(files_.path("probe.csv"), std::ios::app);
+      if (fresh) probe_out_ << probe_header();
+    }
+    probe_.step = k_.step;
+    probe_.out = &probe_out_;
+  }
+  agent_->probe = probing ? &probe_ : nullptr;
   const UpdateMetrics m = agent_->update(batch_, eps_, eps_next_);
+  if (probing && !probe_out_) throw std::runtime_error("cannot write " + files_.path("probe.csv"));
   stop_if_not_finite(m);
   UpdateMetrics& s = k_.win_metrics;
   s.d.merge(m.d, k_.win_updates == k_.win_diagnostics_from);

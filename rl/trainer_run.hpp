@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <fstream>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -62,6 +63,8 @@ class Trainer {
   std::chrono::steady_clock::time_point started_;
   std::int64_t last_log_step_ = 0;
   std::int64_t last_checkpoint_step_ = -1;  // -1: none yet
+  Probe probe_;                             // --probe-steps: RUN/probe.csv
+  std::ofstream probe_out_;
   double last_log_time_ = 0;
 };
 

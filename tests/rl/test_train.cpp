@@ -136,6 +136,30 @@ TEST_CASE("train: progress.csv's diagnostics say how the window's updates went")
   }
 }
 
+TEST_CASE("train: --probe-steps writes one row per sample of those updates and changes nothing") {
+  for (const char* algo : {"sac", "mdpo"}) {
+    CAPTURE(algo);
+    const std::string plain = temp_dir(std::string("probe_plain_") + algo),
+                      probed = temp_dir(std::string("probe_") + algo);
+    train(small(algo, plain, 900), quiet);
+    train(small(algo, probed, 900, {"--probe-steps", "400:402"}), quiet);
+    CHECK(csv_without(plain + "/progress.csv", 2) == csv_without(probed + "/progress.csv", 2));
+    CHECK(csv_without(plain + "/eval.csv", 0) == csv_without(probed + "/eval.csv", 0));
+    std::ifstream in(probed + "/probe.csv");
+    std::string line;
+    std::getline(in, line);
+    CHECK(line + "\n" == probe_header());
+    int rows = 0;
+    while (std::getline(in, line)) {
+      ++rows;
+      CHECK(line.rfind(std::to_string(400 + (rows - 1) / 64) + ",", 0) == 0);  // batch 64
+    }
+    CHECK(rows == 3 * 64);
+    fs::remove_all(plain);
+    fs::remove_all(probed);
+  }
+}
+
 TEST_CASE("train: --keep-checkpoints N keeps the last N checkpoints beside checkpoint.bin") {
   const std::string dir = temp_dir("keep");
   train(small("sac", dir, 1500, {"--checkpoint-freq", "300", "--keep-checkpoints", "2"}), quiet);
