@@ -15,6 +15,26 @@ option(MDPO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(MDPO_BUILD_TESTS "Build the doctest suite" ON)
 option(MDPO_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(MDPO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz)" OFF)
+# The Python module (python/): on by default where Debian's pybind11 is found.
+if(NOT DEFINED MDPO_PYTHON AND NOT MDPO_FUZZ AND NOT MDPO_SANITIZE)
+  if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
+    set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, whose pybind11 and NumPy these are
+    set(PYTHON_EXECUTABLE /usr/bin/python3)  # (pybind11 2.10 reads this one)
+  endif()
+  find_package(pybind11 CONFIG QUIET)
+  set(default_python ${pybind11_FOUND})
+else()
+  set(default_python OFF)
+endif()
+option(MDPO_PYTHON "Build the Python module mdpo (pybind11)" ${default_python})
+if(MDPO_PYTHON)
+  # The libraries go into a Python extension module too: position-independent code, with calls
+  # inside them bound locally as in an executable.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/Library.cmake)
@@ -43,6 +63,16 @@ add_subdirectory(autodiff)
 add_subdirectory(nn)
 add_subdirectory(rl)
 add_subdirectory(mujoco_env)
+if(MDPO_PYTHON)
+  if(NOT pybind11_FOUND)
+    if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
+      set(Python_EXECUTABLE /usr/bin/python3)
+      set(PYTHON_EXECUTABLE /usr/bin/python3)
+    endif()
+    find_package(pybind11 CONFIG REQUIRED)
+  endif()
+  add_subdirectory(python)
+endif()
 
 include(cmake/Install.cmake)
 

@@ -19,6 +19,7 @@ function(mdpo_add_isa_variants git_commit)
       BINARY_DIR ${PROJECT_BINARY_DIR}/isa/${level}
       CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
                  "-DCMAKE_CXX_FLAGS=${flags}" -DMDPO_ISA_VARIANTS=OFF -DMDPO_BUILD_TESTS=OFF
+                 -DMDPO_PYTHON=OFF
                  -DMDPO_BUILD_BENCH=OFF -DMDPO_GIT_COMMIT=${git_commit}
       INSTALL_COMMAND ${CMAKE_COMMAND} -E copy_if_different <BINARY_DIR>/rl/mdpo
                       ${CMAKE_CURRENT_BINARY_DIR}/mdpo-${level}

@@ -117,3 +117,11 @@ add_test(NAME "sweep: a Slurm job array finishes, a stopped run resumes on resub
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_slurm)
 set_tests_properties("sweep: a Slurm job array finishes, a stopped run resumes on resubmission"
   PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# The Python module's tests (python/tests, pytest), on the module as built here.
+if(MDPO_PYTHON)
+  add_test(NAME "python: import mdpo; the envs with Gymnasium's API, bad input as exceptions"
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties("python: import mdpo; the envs with Gymnasium's API, bad input as exceptions"
+    PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()

@@ -1,0 +1,126 @@
+"""Gymnasium's API over the C++ environments: reset, step, spaces, render, close, spec.
+
+With `gymnasium` importable, MujocoEnv is a gymnasium.Env and its spaces are gymnasium Boxes;
+without it, a small Box with the same fields stands in. Observations are float64, as Gym's.
+"""
+import numpy as np
+
+from . import _mdpo
+
+try:
+    import gymnasium
+    from gymnasium.spaces import Box as _GymBox
+except ImportError:  # the module works without Gymnasium
+    gymnasium, _GymBox = None, None
+
+
+class _Box:
+    """Gymnasium's Box where Gymnasium is missing: shape, low, high, dtype, sample, contains."""
+
+    def __init__(self, low, high, shape=None, dtype=np.float64, seed=None):
+        self.dtype = np.dtype(dtype)
+        shape = tuple(shape) if shape is not None else np.shape(low)
+        self.low = np.broadcast_to(np.asarray(low, self.dtype), shape).copy()
+        self.high = np.broadcast_to(np.asarray(high, self.dtype), shape).copy()
+        self.shape = shape
+        self._rng = np.random.default_rng(seed)
+
+    def seed(self, seed=None):
+        self._rng = np.random.default_rng(seed)
+        return [seed]
+
+    def sample(self):
+        low = np.where(np.isfinite(self.low), self.low, -1.0)
+        high = np.where(np.isfinite(self.high), self.high, 1.0)
+        return self._rng.uniform(low, high).astype(self.dtype)
+
+    def contains(self, x):
+        x = np.asarray(x)
+        return (x.shape == self.shape and np.can_cast(x.dtype, self.dtype)
+                and bool(np.all(x >= self.low)) and bool(np.all(x <= self.high)))
+
+    def __repr__(self):
+        return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+
+
+Box = _GymBox or _Box
+
+
+class _Spec:
+    def __init__(self, id, max_episode_steps):
+        self.id, self.max_episode_steps = id, max_episode_steps
+
+    def __repr__(self):
+        return f"EnvSpec(id={self.id!r}, max_episode_steps={self.max_episode_steps})"
+
+
+class MujocoEnv(gymnasium.Env if gymnasium else object):
+    """One of the library's tasks (a Gym v4 id, options after a colon), Gymnasium's API."""
+
+    metadata = {"render_modes": ["rgb_array"]}
+
+    def __init__(self, id, render_mode=None, width=480, height=480, camera=""):
+        if not isinstance(id, str):
+            raise TypeError(f"the env id must be a string, got {type(id).__name__}")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self._env = _mdpo.Env(id)  # an unknown id: ValueError naming it and the known ones
+        self.render_mode = render_mode
+        self._size = (width, height, camera)
+        n = self._env.obs_dim
+        self.observation_space = Box(-np.inf, np.inf, shape=(n,), dtype=np.float64)
+        self.action_space = Box(self._env.low, self._env.high, dtype=np.float64)
+        self.spec = _Spec(self._env.id, self._env.time_limit)
+        self.metadata = dict(self.metadata, render_fps=round(1 / self._env.dt))
+
+    def reset(self, *, seed=None, options=None):
+        if seed is None:  # make(..., seed=S) seeds the first reset
+            seed, self._first_seed = getattr(self, "_first_seed", None), None
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
+                                 or seed < 0):
+            raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
+        if gymnasium:
+            super().reset(seed=seed)
+        if seed is not None:
+            self.action_space.seed(int(seed))
+        return self._env.reset(None if seed is None else int(seed)), {}
+
+    def step(self, action):
+        a = np.asarray(action)
+        if a.dtype.kind not in "fiub":
+            raise TypeError(f"{self._env.id}: the action must be numbers, got dtype {a.dtype}")
+        a = np.ascontiguousarray(a, dtype=np.float64)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"{self._env.id}: the action must have shape "
+                             f"{self.action_space.shape}, got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{self._env.id}: the action holds NaN or infinity: {a}")
+        obs, reward, terminated, truncated, info = self._env.step(a)
+        return obs, reward, terminated, truncated, info
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None  # Gymnasium's contract without a render mode
+        w, h, camera = self._size
+        return self._env.render(w, h, camera)
+
+    def close(self):
+        self._env.close()
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def __repr__(self):
+        return f"<mdpo.MujocoEnv {self.spec.id}>"
+
+
+def make(id, seed=None, render_mode=None, **kwargs):
+    """A task by its Gym id, e.g. make("Hopper-v4"); a seed seeds its first reset."""
+    env = MujocoEnv(id, render_mode=render_mode, **kwargs)
+    env._first_seed = seed
+    return env
+
+
+def env_ids():
+    return list(_mdpo.env_ids())
