@@ -101,6 +101,70 @@ class PyEnv {
   std::string camera_;
 };
 
+// n copies of a task stepped in C++, one call for all, the GIL released: Gymnasium's VectorEnv
+// with its default autoreset (1.0, "next step"): a copy whose episode ended is reset by the
+// next step(), which returns its first observation, reward 0 and neither flag.
+class PyVecEnv {
+ public:
+  PyVecEnv(const std::string& id, int n) {
+    if (n < 1) throw std::invalid_argument("make_vec: the number of copies must be at least 1");
+    for (int i = 0; i < n; ++i) envs_.push_back(mdpo::env::make_env(id));
+    done_.assign(static_cast<std::size_t>(n), false);
+  }
+  int num_envs() const { return static_cast<int>(envs_.size()); }
+  const Env& first() const { return *envs_.at(0); }
+
+  // Copy i is seeded with seed + i (Gymnasium's seeding of a vector env).
+  py::array_t<double> reset(std::optional<std::uint64_t> seed) {
+    const int n = num_envs(), d = first().obs_dim();
+    py::array_t<double> obs({n, d});
+    for (int i = 0; i < n; ++i) {
+      const auto& o =
+          envs_[i]->reset(seed ? std::optional<std::uint64_t>(*seed + i) : std::nullopt);
+      std::copy(o.begin(), o.end(), obs.mutable_data(i, 0));
+      done_[static_cast<std::size_t>(i)] = false;
+    }
+    return obs;
+  }
+
+  py::tuple step(const py::array_t<double, py::array::c_style>& actions) {
+    const int n = num_envs(), d = first().obs_dim(), a = first().act_dim();
+    if (actions.ndim() != 2 || actions.shape(0) != n || actions.shape(1) != a) {
+      throw std::invalid_argument(first().id() + ": the actions must have shape (" +
+                                  std::to_string(n) + ", " + std::to_string(a) + ")");
+    }
+    py::array_t<double> obs({n, d}), reward(n);
+    py::array_t<bool> terminated(n), truncated(n);
+    const double* act = actions.data();
+    double* o = obs.mutable_data();
+    double* r = reward.mutable_data();
+    bool* te = terminated.mutable_data();
+    bool* tr = truncated.mutable_data();
+    {
+      py::gil_scoped_release free;
+      for (int i = 0; i < n; ++i) {
+        Env& e = *envs_[static_cast<std::size_t>(i)];
+        const std::vector<double>* next;
+        if (done_[static_cast<std::size_t>(i)]) {  // autoreset: this step starts a new episode
+          next = &e.reset();
+          r[i] = 0, te[i] = tr[i] = false;
+        } else {
+          const mdpo::env::StepResult s = e.step(act + static_cast<std::size_t>(i) * a);
+          next = &e.obs();
+          r[i] = s.reward, te[i] = s.terminated, tr[i] = s.truncated;
+        }
+        done_[static_cast<std::size_t>(i)] = te[i] || tr[i];
+        std::copy(next->begin(), next->end(), o + static_cast<std::size_t>(i) * d);
+      }
+    }
+    return py::make_tuple(obs, reward, terminated, truncated, py::dict());
+  }
+
+ private:
+  std::vector<std::unique_ptr<Env>> envs_;
+  std::vector<bool> done_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_mdpo, m) {
@@ -121,4 +185,17 @@ PYBIND11_MODULE(_mdpo, m) {
       .def("render", &PyEnv::render, py::arg("width") = 480, py::arg("height") = 480,
            py::arg("camera") = "")
       .def("close", &PyEnv::close);
+  py::class_<PyVecEnv>(m, "VecEnv")
+      .def(py::init<const std::string&, int>(), py::arg("id"), py::arg("n"))
+      .def_property_readonly("num_envs", &PyVecEnv::num_envs)
+      .def_property_readonly("obs_dim", [](const PyVecEnv& v) { return v.first().obs_dim(); })
+      .def_property_readonly("act_dim", [](const PyVecEnv& v) { return v.first().act_dim(); })
+      .def_property_readonly("low",
+                             [](const PyVecEnv& v) { return to_array(v.first().action_low()); })
+      .def_property_readonly("high",
+                             [](const PyVecEnv& v) { return to_array(v.first().action_high()); })
+      .def_property_readonly("time_limit", [](const PyVecEnv& v) { return v.first().time_limit(); })
+      .def_property_readonly("id", [](const PyVecEnv& v) { return v.first().id(); })
+      .def("reset", &PyVecEnv::reset, py::arg("seed") = py::none())
+      .def("step", &PyVecEnv::step, py::arg("actions"));
 }

@@ -8,6 +8,6 @@
 The environments are the C++ ones (`_mdpo`, one generic binding); this package only adapts
 them to Gymnasium's API.
 """
-from .envs import Box, MujocoEnv, env_ids, make
+from .envs import Box, MujocoEnv, VecEnv, env_ids, make, make_vec
 
-__all__ = ["Box", "MujocoEnv", "env_ids", "make"]
+__all__ = ["Box", "MujocoEnv", "VecEnv", "env_ids", "make", "make_vec"]

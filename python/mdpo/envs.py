@@ -122,5 +122,59 @@ def make(id, seed=None, render_mode=None, **kwargs):
     return env
 
 
+class VecEnv:
+    """n copies of a task stepped in C++ in one call (Gymnasium's VectorEnv API, its default
+    autoreset: a copy whose episode ended starts a new one at the next step, which returns its
+    first observation, reward 0 and neither flag). Batched spaces: (n, ...)."""
+
+    metadata = {"autoreset_mode": "next_step"}
+
+    def __init__(self, id, num_envs):
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
+            raise TypeError(f"num_envs must be an integer, got {num_envs!r}")
+        self._vec = _mdpo.VecEnv(id, int(num_envs))
+        self.num_envs = self._vec.num_envs
+        n, d = self.num_envs, self._vec.obs_dim
+        self.single_observation_space = Box(-np.inf, np.inf, shape=(d,), dtype=np.float64)
+        self.single_action_space = Box(self._vec.low, self._vec.high, dtype=np.float64)
+        self.observation_space = Box(-np.inf, np.inf, shape=(n, d), dtype=np.float64)
+        self.action_space = Box(np.tile(self._vec.low, (n, 1)), np.tile(self._vec.high, (n, 1)),
+                                dtype=np.float64)
+        self.spec = _Spec(self._vec.id, self._vec.time_limit)
+
+    def reset(self, *, seed=None, options=None):
+        if seed is None:
+            seed, self._first_seed = getattr(self, "_first_seed", None), None
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
+                                 or seed < 0):
+            raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
+        if seed is not None:
+            self.action_space.seed(int(seed))
+        return self._vec.reset(None if seed is None else int(seed)), {}
+
+    def step(self, actions):
+        a = np.asarray(actions)
+        if a.dtype.kind not in "fiub":
+            raise TypeError(f"{self.spec.id}: the actions must be numbers, got dtype {a.dtype}")
+        a = np.ascontiguousarray(a, dtype=np.float64)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"{self.spec.id}: the actions must have shape "
+                             f"{self.action_space.shape}, got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{self.spec.id}: the actions hold NaN or infinity")
+        return self._vec.step(a)
+
+    def close(self):
+        pass
+
+
+def make_vec(id, num_envs, seed=None):
+    """num_envs copies of a task stepped in C++ (VecEnv); a seed seeds the first reset, copy i
+    with seed + i."""
+    v = VecEnv(id, num_envs)
+    v._first_seed = seed
+    return v
+
+
 def env_ids():
     return list(_mdpo.env_ids())

@@ -103,3 +103,40 @@ def test_lists_and_float32_actions_are_taken_as_float64():
     b.reset(seed=0)
     x = np.array([0.25, -0.5, 0.125])  # exact in float32
     assert np.array_equal(a.step(x)[0], b.step(list(x.astype(np.float32)))[0])
+
+
+def test_make_vec_steps_n_copies_as_n_single_envs_with_next_step_autoreset():
+    n, steps = 4, 300
+    vec = mdpo.make_vec("Hopper-v4", n, seed=10)
+    singles = [mdpo.make("Hopper-v4") for _ in range(n)]
+    obs = vec.reset()[0]
+    single_obs = [e.reset(seed=10 + i)[0] for i, e in enumerate(singles)]
+    assert np.array_equal(obs, np.stack(single_obs))
+    rng = np.random.default_rng(1)
+    done = [False] * n
+    ended = 0
+    for _ in range(steps):
+        a = rng.uniform(-1, 1, (n, 3))
+        obs, reward, terminated, truncated, _ = vec.step(a)
+        for i, e in enumerate(singles):
+            if done[i]:  # Gymnasium's next-step autoreset
+                o, r, te, tr = e.reset()[0], 0.0, False, False
+            else:
+                o, r, te, tr, _ = e.step(a[i])
+            assert np.array_equal(obs[i], o) and reward[i] == r
+            assert terminated[i] == te and truncated[i] == tr
+            done[i] = te or tr
+            ended += done[i]
+    assert ended > 0  # random Hopper actions end episodes within 300 steps
+    assert vec.observation_space.shape == (n, 11) and vec.single_action_space.shape == (3,)
+
+
+def test_make_vec_refuses_bad_actions_and_sizes():
+    vec = mdpo.make_vec("Hopper-v4", 2, seed=0)
+    vec.reset()
+    with pytest.raises(ValueError, match=r"shape \(2, 3\)"):
+        vec.step(np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="NaN"):
+        vec.step(np.full((2, 3), np.nan))
+    with pytest.raises(ValueError, match="at least 1"):
+        mdpo.make_vec("Hopper-v4", 0)
