@@ -2,7 +2,7 @@
 # python/mdpo/, assembled in <build>/python/mdpo so that PYTHONPATH=<build>/python imports it
 # from the build tree, and installed where Debian's python3 looks (MDPO_PYTHON_INSTALL_DIR).
 pybind11_add_module(_mdpo bindings.cpp)
-target_link_libraries(_mdpo PRIVATE mdpo::env)
+target_link_libraries(_mdpo PRIVATE mdpo::rl mdpo::env)
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/mdpo)
 set_target_properties(_mdpo PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mdpo/*.py)

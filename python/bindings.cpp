@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -15,6 +16,10 @@
 
 #include "mujoco_env/env.hpp"
 #include "mujoco_env/render.hpp"
+#include "nn/archive.hpp"
+#include "rl/config.hpp"
+#include "rl/evaluate.hpp"
+#include "rl/trainer.hpp"
 
 namespace py = pybind11;
 using mdpo::env::Env;
@@ -165,11 +170,86 @@ class PyVecEnv {
   std::vector<bool> done_;
 };
 
+// `mdpo train` with these arguments (the CLI's flag names and table), in this process, the GIL
+// released: the same run folder as the command writes. Its progress lines go to stderr.
+py::dict train(const std::vector<std::string>& args) {
+  const mdpo::rl::TrainConfig c = mdpo::rl::train_config(args);
+  mdpo::rl::TrainResult r;
+  {
+    py::gil_scoped_release free;
+    r = mdpo::rl::train(c, std::cerr);
+  }
+  py::dict out;
+  out["run_dir"] = r.run_dir;
+  out["last_eval"] = r.last_eval;
+  out["interrupted"] = r.interrupted;
+  out["paused"] = r.paused;
+  out["step"] = r.step;
+  out["signal"] = r.signal;
+  return out;
+}
+
+// A saved policy's deterministic (tanh(mu)) or sampled actions, in its task's bounds.
+class PyPolicy {
+ public:
+  explicit PyPolicy(const std::string& path)
+      : saved_(mdpo::rl::load_saved_policy(path)), env_(mdpo::env::make_env(saved_.env_id)) {}
+  const std::string& env_id() const { return saved_.env_id; }
+
+  // obs: (n, obs_dim) float64; noise: (n, act_dim) standard normal, for sampled actions.
+  py::array_t<double> act(const py::array_t<double, py::array::c_style>& obs, bool deterministic,
+                          std::optional<py::array_t<double, py::array::c_style>> noise) {
+    const int d = env_->obs_dim(), a = env_->act_dim();
+    if (obs.ndim() != 2 || obs.shape(1) != d) {
+      throw std::invalid_argument(saved_.env_id + ": observations must have shape (n, " +
+                                  std::to_string(d) + ")");
+    }
+    const py::ssize_t n = obs.shape(0);
+    mdpo::ad::Matrix<float> o(1, d), eps = mdpo::ad::Matrix<float>::Zero(1, a), action(1, a);
+    if (!deterministic &&
+        (!noise || noise->ndim() != 2 || noise->shape(0) != n || noise->shape(1) != a)) {
+      throw std::invalid_argument("sampled actions need noise of shape (n, " + std::to_string(a) +
+                                  ")");
+    }
+    py::array_t<double> out({n, static_cast<py::ssize_t>(a)});
+    std::vector<double> env_action(static_cast<std::size_t>(a));
+    for (py::ssize_t i = 0; i < n; ++i) {
+      for (int j = 0; j < d; ++j) o(0, j) = static_cast<float>(obs.at(i, j));
+      if (!deterministic)
+        for (int j = 0; j < a; ++j) eps(0, j) = static_cast<float>(noise->at(i, j));
+      mdpo::rl::policy_action(saved_.policy, tape_, o, eps, deterministic, action);
+      mdpo::rl::to_env_action(*env_, action, env_action);
+      std::copy(env_action.begin(), env_action.end(), out.mutable_data(i, 0));
+    }
+    return out;
+  }
+
+ private:
+  mdpo::rl::SavedPolicy saved_;
+  std::unique_ptr<Env> env_;
+  mdpo::ad::Tape<float> tape_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_mdpo, m) {
   m.doc() = "mdpo's C++ environments (use the mdpo package, not this module)";
   m.def("env_ids", &mdpo::env::env_ids, "the Gym ids of the tasks");
+  // Bad flags, settings and files are the caller's: ValueError, with mdpo's one line.
+  py::register_exception<mdpo::rl::UsageError>(m, "UsageError", PyExc_ValueError);
+  py::register_exception<mdpo::nn::FormatError>(m, "FormatError", PyExc_ValueError);
+  py::register_exception<mdpo::rl::Diverged>(m, "Diverged", PyExc_FloatingPointError);
+  m.def("train", &train, py::arg("args"), "mdpo train ARGS in this process");
+  m.def("train_help", &mdpo::rl::train_help);
+  m.def("check_train_args", [](const std::vector<std::string>& args) {
+    mdpo::rl::TrainConfig c = mdpo::rl::parse_train_args(args);
+    mdpo::rl::finalize(c);
+  });
+  py::class_<PyPolicy>(m, "Policy")
+      .def(py::init<const std::string&>(), py::arg("path"))
+      .def_property_readonly("env_id", &PyPolicy::env_id)
+      .def("act", &PyPolicy::act, py::arg("obs"), py::arg("deterministic") = true,
+           py::arg("noise") = py::none());
   py::class_<PyEnv>(m, "Env")
       .def(py::init<const std::string&>(), py::arg("id"))
       .def_property_readonly("id", &PyEnv::id)

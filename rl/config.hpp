@@ -113,6 +113,10 @@ std::vector<std::string> warnings(const TrainConfig& c);
 // Checks ranges and applies the defaults that depend on other flags and the preset; throws
 // UsageError.
 void finalize(TrainConfig& c);
+// `mdpo train`'s settings from its arguments: parsed, with --resume the run's config.json first
+// and the flags given now over it (check_resume_changes), the default run folder
+// (runs/{env}__{algo}__{seed}__{time}) if none is given, finalized. Throws UsageError.
+TrainConfig train_config(const std::vector<std::string>& args);
 
 // The decisions a finalized config implies (config.cpp, beside the flag table): the entropy
 // coefficient's initial (or fixed) value, the q of the q-logarithm, and the factor on the

@@ -1,8 +1,10 @@
 // The checks of a run's settings: ranges, presets and cross-flag rules (finalize), the settings
 // that are legal but probably not meant (warnings), what may change on --resume, and the agent's
-// settings projected from them (agent_config).
+// settings projected from them (agent_config), and `mdpo train`'s settings from its arguments.
 #include <algorithm>
 #include <cmath>
+#include <ctime>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -199,6 +201,30 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   a.old_term_scale = old_term_scale(c);
   a.old_policy_interval = static_cast<int>(c.old_policy_interval);
   return a;
+}
+
+TrainConfig train_config(const std::vector<std::string>& args) {
+  TrainConfig c = parse_train_args(args);
+  if (c.resume) {
+    if (c.run_dir.empty()) throw UsageError("--resume: needs --run-dir");
+    if (!std::filesystem::exists(c.run_dir + "/config.json")) {
+      throw UsageError("--resume: " + c.run_dir +
+                       " has no config.json (stopped before it started): start it again with "
+                       "its flags, without --resume");
+    }
+    const std::vector<std::string> saved_only = {"--config", c.run_dir + "/config.json"};
+    std::vector<std::string> with_saved = saved_only;
+    with_saved.insert(with_saved.end(), args.begin(), args.end());
+    const TrainConfig saved = parse_train_args(saved_only);
+    c = parse_train_args(with_saved);  // the run's settings, then the flags given now
+    check_resume_changes(saved, c);
+  }
+  if (c.run_dir.empty()) {
+    c.run_dir = "runs/" + c.env + "__" + name_of(c.algo) + "__" + std::to_string(c.seed) + "__" +
+                std::to_string(static_cast<long long>(std::time(nullptr)));
+  }
+  finalize(c);
+  return c;
 }
 
 }  // namespace mdpo::rl

@@ -51,8 +51,7 @@ std::vector<double> evaluate_policy(TanhGaussianPolicy<float>& policy, env::Env&
   return returns;
 }
 
-std::vector<double> evaluate_saved_policy(const std::string& path, int episodes, std::uint64_t seed,
-                                          const VideoOptions* video) {
+SavedPolicy load_saved_policy(const std::string& path) {
   std::string file = path;
   if (fs::is_directory(path)) {
     file = fs::exists(fs::path(path) / "policy.bin") ? (fs::path(path) / "policy.bin").string()
@@ -60,18 +59,25 @@ std::vector<double> evaluate_saved_policy(const std::string& path, int episodes,
   }
   const nn::TensorArchive a = nn::TensorArchive::load(file);
   PolicyConfig pc;
-  std::string env_id;
-  read_policy_meta(a, pc, env_id);
+  SavedPolicy saved;
+  read_policy_meta(a, pc, saved.env_id);
   nn::Rng unused(0);
-  TanhGaussianPolicy<float> policy(pc, unused);
-  nn::load_parameters(a, "", policy.parameters());
-  auto e = env::make_env(env_id);
+  saved.policy = TanhGaussianPolicy<float>(pc, unused);
+  nn::load_parameters(a, "", saved.policy.parameters());
+  auto e = env::make_env(saved.env_id);
   if (e->obs_dim() != pc.obs_dim || e->act_dim() != pc.act_dim) {
-    throw nn::FormatError(file + ": the policy's sizes do not fit " + env_id);
+    throw nn::FormatError(file + ": the policy's sizes do not fit " + saved.env_id);
   }
+  return saved;
+}
+
+std::vector<double> evaluate_saved_policy(const std::string& path, int episodes, std::uint64_t seed,
+                                          const VideoOptions* video) {
+  SavedPolicy saved = load_saved_policy(path);
+  auto e = env::make_env(saved.env_id);
   if (video && !video->files.empty())
-    return evaluate_with_video(policy, *e, episodes, seed, *video);
-  return evaluate_policy(policy, *e, episodes, seed);
+    return evaluate_with_video(saved.policy, *e, episodes, seed, *video);
+  return evaluate_policy(saved.policy, *e, episodes, seed);
 }
 
 }  // namespace mdpo::rl

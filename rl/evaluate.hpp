@@ -29,6 +29,14 @@ struct VideoOptions;
 std::vector<double> evaluate_saved_policy(const std::string& path, int episodes, std::uint64_t seed,
                                           const VideoOptions* video = nullptr);
 
+// A saved policy (a run folder's policy.bin, else its checkpoint, or a file) with the id of its
+// task; FormatError for a bad file or a policy whose sizes do not fit its task.
+struct SavedPolicy {
+  TanhGaussianPolicy<float> policy;
+  std::string env_id;
+};
+SavedPolicy load_saved_policy(const std::string& path);
+
 // A policy's action in [-1, 1] as the env's action in [low, high].
 void to_env_action(const env::Env& e, const Matrix<float>& a, std::vector<double>& out);
 // An observation as a 1-row float matrix (sized already).

@@ -29,11 +29,6 @@ const char* kUsage =
     "                                        episodes as a video (480x480, the task's camera),\n"
     "                                        --frame: the last frame as a still\n";
 
-std::string default_run_dir(const mdpo::rl::TrainConfig& c) {
-  return "runs/" + c.env + "__" + mdpo::rl::name_of(c.algo) + "__" + std::to_string(c.seed) + "__" +
-         std::to_string(static_cast<long long>(std::time(nullptr)));
-}
-
 void print_returns(const std::vector<double>& r) {
   double mean = 0, var = 0;
   for (std::size_t i = 0; i < r.size(); ++i) {
@@ -53,23 +48,7 @@ int train(const std::vector<std::string>& args) {
       return 0;
     }
   }
-  mdpo::rl::TrainConfig c = mdpo::rl::parse_train_args(args);
-  if (c.resume) {
-    if (c.run_dir.empty()) throw UsageError("--resume: needs --run-dir");
-    if (!std::filesystem::exists(c.run_dir + "/config.json")) {
-      throw UsageError("--resume: " + c.run_dir +
-                       " has no config.json (stopped before it started): start it again with "
-                       "its flags, without --resume");
-    }
-    const std::vector<std::string> saved_only = {"--config", c.run_dir + "/config.json"};
-    std::vector<std::string> with_saved = saved_only;
-    with_saved.insert(with_saved.end(), args.begin(), args.end());
-    const mdpo::rl::TrainConfig saved = mdpo::rl::parse_train_args(saved_only);
-    c = mdpo::rl::parse_train_args(with_saved);  // the run's settings, then the flags given now
-    mdpo::rl::check_resume_changes(saved, c);
-  }
-  if (c.run_dir.empty()) c.run_dir = default_run_dir(c);
-  mdpo::rl::finalize(c);
+  const mdpo::rl::TrainConfig c = mdpo::rl::train_config(args);
   for (const std::string& w : mdpo::rl::warnings(c))
     std::fprintf(stderr, "mdpo: warning: %s\n", w.c_str());
   const mdpo::rl::TrainResult r = mdpo::rl::train(c, std::cerr);

@@ -120,8 +120,9 @@ set_tests_properties("sweep: a Slurm job array finishes, a stopped run resumes o
 
 # The Python module's tests (python/tests, pytest), on the module as built here.
 if(MDPO_PYTHON)
-  add_test(NAME "python: import mdpo; the envs with Gymnasium's API, bad input as exceptions"
+  set(name "python: import mdpo; envs with Gymnasium's API, Agent.learn writes mdpo train's run folder")
+  add_test(NAME ${name}
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-  set_tests_properties("python: import mdpo; the envs with Gymnasium's API, bad input as exceptions"
-    PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MDPO_BIN=$<TARGET_FILE:mdpo>")
 endif()

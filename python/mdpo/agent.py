@@ -1,0 +1,114 @@
+"""Training from Python with `mdpo train`'s own settings: one table, the CLI's (no second list
+of names here). Each keyword is a flag, `_` for `-`: Agent("sac", env="Hopper-v4", seed=0,
+learning_starts=1000, hidden=[64, 64]). The run itself is the C++ trainer in this process, the
+GIL released, writing the same run folder as `mdpo train`."""
+import os
+
+import numpy as np
+
+from . import _mdpo
+
+
+def _flag_value(name, v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (list, tuple)):
+        return ",".join(str(x) for x in v)
+    if isinstance(v, (int, float, str, np.integer, np.floating)):
+        return str(v)
+    raise TypeError(f"{name}: a flag value must be a number, a string, a bool or a list, "
+                    f"got {type(v).__name__}")
+
+
+def _args(settings):
+    out = []
+    for key, v in settings.items():
+        if not isinstance(key, str) or not key:
+            raise TypeError(f"a setting's name must be a string, got {key!r}")
+        name = key.replace("_", "-")
+        out += ["--" + name, _flag_value(name, v)]
+    return out
+
+
+class Agent:
+    """An algorithm ("sac", "mdpo", "mdpo-auto") on a task, with `mdpo train`'s settings.
+    `config` is a JSON file or a dict of the same names (flags given here override it)."""
+
+    def __init__(self, algo="mdpo-auto", env="Walker2d-v4", seed=0, config=None, **settings):
+        self._args = []
+        if isinstance(config, (str, os.PathLike)):
+            self._args += ["--config", os.fspath(config)]
+        elif isinstance(config, dict):
+            self._args += _args(config)
+        elif config is not None:
+            raise TypeError(f"config must be a file name or a dict, got {type(config).__name__}")
+        self._args += ["--algo", _flag_value("algo", algo), "--env", _flag_value("env", env),
+                       "--seed", _flag_value("seed", seed)] + _args(settings)
+        # An unknown or mistyped name, or a bad value: ValueError with mdpo's one line, now.
+        _mdpo.check_train_args(self._args + ["--total-timesteps", "1"])
+        self.run_dir = None
+        self._policy = None
+
+    def learn(self, total_timesteps, run_dir=None, resume=False):
+        """Trains to `total_timesteps` env steps into `run_dir` (default: runs/{env}__{algo}__
+        {seed}__{time}), or, with resume=True, continues the run in `run_dir` from its
+        checkpoint. Ctrl-C stops at the next step with a checkpoint and raises
+        KeyboardInterrupt; learn(..., resume=True) then goes on from it."""
+        if resume:
+            if run_dir is None:
+                raise ValueError("resume=True needs the run_dir to continue")
+            args = ["--run-dir", os.fspath(run_dir), "--resume",
+                    "--total-timesteps", str(int(total_timesteps))]
+        else:
+            args = self._args + ["--total-timesteps", str(int(total_timesteps))]
+            if run_dir is not None:
+                args += ["--run-dir", os.fspath(run_dir)]
+        r = _mdpo.train(args)
+        self.run_dir, self._policy = r["run_dir"], None
+        if r["interrupted"]:
+            raise KeyboardInterrupt(f"stopped by signal {r['signal']} at step {r['step']}: "
+                                    f"checkpoint written in {self.run_dir}")
+        self.last_eval = r["last_eval"]
+        return self
+
+    def predict(self, obs, deterministic=True, rng=None):
+        """The action for one observation (obs_dim,) or a batch (n, obs_dim), in the task's
+        bounds: tanh(mu) when deterministic, else a sample (noise from `rng`, a NumPy
+        Generator)."""
+        if self.run_dir is None:
+            raise RuntimeError("predict: nothing learned or loaded yet")
+        if self._policy is None:
+            self._policy = _mdpo.Policy(self.run_dir)
+        return _predict(self._policy, obs, deterministic, rng)
+
+
+def _predict(policy, obs, deterministic, rng):
+    o = np.asarray(obs, dtype=np.float64)
+    single = o.ndim == 1
+    o = np.ascontiguousarray(o[None] if single else o)
+    noise = None
+    if not deterministic:
+        rng = rng or np.random.default_rng()
+        noise = np.ascontiguousarray(rng.standard_normal((o.shape[0], _act_dim(policy, o))))
+    a = policy.act(o, deterministic, noise)
+    return a[0] if single else a
+
+
+def _act_dim(policy, o):
+    return policy.act(o[:1], True, None).shape[1]
+
+
+class LoadedPolicy:
+    """A saved policy (a run folder or a policy file): predict only."""
+
+    def __init__(self, path):
+        self._policy = _mdpo.Policy(os.fspath(path))
+        self.run_dir, self.env_id = os.fspath(path), self._policy.env_id
+
+    def predict(self, obs, deterministic=True, rng=None):
+        return _predict(self._policy, obs, deterministic, rng)
+
+
+def load(path):
+    """The policy of a run folder (policy.bin, else its checkpoint) or of a policy file."""
+    return LoadedPolicy(path)
