@@ -121,8 +121,8 @@ set_tests_properties("sweep: a Slurm job array finishes, a stopped run resumes o
 # The Python module's tests (python/tests, pytest), on the module as built here.
 if(MDPO_PYTHON)
   set(name "python: import mdpo; envs with Gymnasium's API, Agent.learn writes mdpo train's run folder")
-  add_test(NAME ${name}
+  add_test(NAME "${name}"
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-  set_tests_properties(${name} PROPERTIES
+  set_tests_properties("${name}" PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MDPO_BIN=$<TARGET_FILE:mdpo>")
 endif()
