@@ -196,6 +196,19 @@ class PyPolicy {
       : saved_(mdpo::rl::load_saved_policy(path)), env_(mdpo::env::make_env(saved_.env_id)) {}
   const std::string& env_id() const { return saved_.env_id; }
 
+  // Every parameter by its archive name (actor.trunk.0.weight, ...), as saved: weights in x out.
+  py::dict parameters() const {
+    py::dict out;
+    for (const auto* p : static_cast<const mdpo::rl::TanhGaussianPolicy<float>&>(saved_.policy)
+                             .parameters()) {
+      py::array_t<float> a({p->value.rows(), p->value.cols()});
+      for (mdpo::ad::Index i = 0; i < p->value.rows(); ++i)
+        for (mdpo::ad::Index j = 0; j < p->value.cols(); ++j) a.mutable_at(i, j) = p->value(i, j);
+      out[py::str(p->name)] = a;
+    }
+    return out;
+  }
+
   // obs: (n, obs_dim) float64; noise: (n, act_dim) standard normal, for sampled actions.
   py::array_t<double> act(const py::array_t<double, py::array::c_style>& obs, bool deterministic,
                           std::optional<py::array_t<double, py::array::c_style>> noise) {
@@ -248,6 +261,7 @@ PYBIND11_MODULE(_mdpo, m) {
   py::class_<PyPolicy>(m, "Policy")
       .def(py::init<const std::string&>(), py::arg("path"))
       .def_property_readonly("env_id", &PyPolicy::env_id)
+      .def("parameters", &PyPolicy::parameters)
       .def("act", &PyPolicy::act, py::arg("obs"), py::arg("deterministic") = true,
            py::arg("noise") = py::none());
   py::class_<PyEnv>(m, "Env")

@@ -81,6 +81,31 @@ class Agent:
             self._policy = _mdpo.Policy(self.run_dir)
         return _predict(self._policy, obs, deterministic, rng)
 
+    def policy_state_dict(self):
+        """The trained policy's parameters as NumPy arrays with PyTorch's names and shapes
+        (see _state_dict for the torch model they load into)."""
+        if self.run_dir is None:
+            raise RuntimeError("policy_state_dict: nothing learned or loaded yet")
+        if self._policy is None:
+            self._policy = _mdpo.Policy(self.run_dir)
+        return _state_dict(self._policy)
+
+
+def _state_dict(policy):
+    """The policy's parameters with PyTorch's names and shapes, for this torch model:
+        trunk = nn.Sequential(nn.Linear(obs, h1), nn.ReLU(), nn.Linear(h1, h2), nn.ReLU(), ...)
+        mu = nn.Linear(h_last, act); log_std = nn.Linear(h_last, act)
+    action = low + (tanh(mu(trunk(obs))) + 1) / 2 * (high - low); log sigma is clamped to
+    [-20, 2] (or tanh-squashed into [-5, 2] with --log-std-bound tanh). Weights (out, in)."""
+    out = {}
+    for name, value in policy.parameters().items():
+        parts = name.split(".")[1:]  # without the network's own name (actor)
+        if parts[0] == "trunk":
+            parts[1] = str(2 * int(parts[1]))  # a ReLU after each Linear in the Sequential
+        value = np.asarray(value)
+        out[".".join(parts)] = value.T.copy() if parts[-1] == "weight" else value.reshape(-1)
+    return out
+
 
 def _predict(policy, obs, deterministic, rng):
     o = np.asarray(obs, dtype=np.float64)
@@ -107,6 +132,9 @@ class LoadedPolicy:
 
     def predict(self, obs, deterministic=True, rng=None):
         return _predict(self._policy, obs, deterministic, rng)
+
+    def policy_state_dict(self):
+        return _state_dict(self._policy)
 
 
 def load(path):
