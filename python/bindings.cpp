@@ -20,6 +20,7 @@
 #include "rl/config.hpp"
 #include "rl/evaluate.hpp"
 #include "rl/trainer.hpp"
+#include "rl/video.hpp"
 
 namespace py = pybind11;
 using mdpo::env::Env;
@@ -196,11 +197,25 @@ class PyPolicy {
       : saved_(mdpo::rl::load_saved_policy(path)), env_(mdpo::env::make_env(saved_.env_id)) {}
   const std::string& env_id() const { return saved_.env_id; }
 
+  // `mdpo eval`: deterministic episodes from `seed`; with files (.mp4, .gif), recorded there.
+  std::vector<double> evaluate(int episodes, std::uint64_t seed,
+                               const std::vector<std::string>& files, int width, int height) {
+    if (episodes < 1) throw std::invalid_argument("evaluate: episodes must be at least 1");
+    mdpo::rl::VideoOptions video;
+    video.files = files;
+    video.width = width;
+    video.height = height;
+    py::gil_scoped_release free;
+    return files.empty()
+               ? mdpo::rl::evaluate_policy(saved_.policy, *env_, episodes, seed)
+               : mdpo::rl::evaluate_with_video(saved_.policy, *env_, episodes, seed, video);
+  }
+
   // Every parameter by its archive name (actor.trunk.0.weight, ...), as saved: weights in x out.
   py::dict parameters() const {
     py::dict out;
-    for (const auto* p : static_cast<const mdpo::rl::TanhGaussianPolicy<float>&>(saved_.policy)
-                             .parameters()) {
+    for (const auto* p :
+         static_cast<const mdpo::rl::TanhGaussianPolicy<float>&>(saved_.policy).parameters()) {
       py::array_t<float> a({p->value.rows(), p->value.cols()});
       for (mdpo::ad::Index i = 0; i < p->value.rows(); ++i)
         for (mdpo::ad::Index j = 0; j < p->value.cols(); ++j) a.mutable_at(i, j) = p->value(i, j);
@@ -262,6 +277,9 @@ PYBIND11_MODULE(_mdpo, m) {
       .def(py::init<const std::string&>(), py::arg("path"))
       .def_property_readonly("env_id", &PyPolicy::env_id)
       .def("parameters", &PyPolicy::parameters)
+      .def("evaluate", &PyPolicy::evaluate, py::arg("episodes") = 10, py::arg("seed") = 12345,
+           py::arg("files") = std::vector<std::string>{}, py::arg("width") = 480,
+           py::arg("height") = 480)
       .def("act", &PyPolicy::act, py::arg("obs"), py::arg("deterministic") = true,
            py::arg("noise") = py::none());
   py::class_<PyEnv>(m, "Env")

@@ -136,6 +136,12 @@ class LoadedPolicy:
     def policy_state_dict(self):
         return _state_dict(self._policy)
 
+    def evaluate(self, episodes=10, seed=12345, video=None, width=480, height=480):
+        """`mdpo eval`: the returns of deterministic episodes; with `video` (an .mp4 or .gif
+        path, or a list of them), the episodes recorded there."""
+        files = [] if video is None else [video] if isinstance(video, str) else list(video)
+        return list(self._policy.evaluate(int(episodes), int(seed), files, width, height))
+
 
 def load(path):
     """The policy of a run folder (policy.bin, else its checkpoint) or of a policy file."""

@@ -94,3 +94,15 @@ def test_bad_arguments_of_the_api_itself():
         mdpo.Agent("sac").predict(np.zeros(17))
     with pytest.raises(ValueError):
         mdpo.load("/nonexistent/policy.bin")
+
+
+def test_evaluate_gives_mdpo_evals_returns_and_writes_a_video(tmp_path):
+    run = str(tmp_path / "run")
+    mdpo.Agent("sac", env="InvertedPendulum-v4", seed=6, **SMALL).learn(1000, run_dir=run)
+    out = subprocess.run([MDPO, "eval", run, "--episodes", "2", "--seed", "9"], check=True,
+                         capture_output=True, text=True).stdout
+    want = [float(x) for x in re.findall(r"episode \d+: return (\S+)", out)]
+    video = str(tmp_path / "v.gif")
+    got = mdpo.load(run).evaluate(episodes=2, seed=9, video=video, width=64, height=64)
+    assert [round(r, 2) for r in got] == want
+    assert os.path.getsize(video) > 1000
