@@ -46,6 +46,30 @@ class _Box:
 Box = _GymBox or _Box
 
 
+def _seed_of(env, seed):
+    """The seed a reset uses: the one given, else make()'s for the first reset; checked."""
+    if seed is None:
+        seed, env._first_seed = getattr(env, "_first_seed", None), None
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
+                             or seed < 0):
+        raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
+    return None if seed is None else int(seed)
+
+
+def _checked(what, id, action, shape):
+    """An action (or a batch of them) as a contiguous float64 array, or an exception saying
+    what is wrong with it: not numbers, the wrong shape, NaN or infinity."""
+    a = np.asarray(action)
+    if a.dtype.kind not in "fiub":
+        raise TypeError(f"{id}: the {what} must be numbers, got dtype {a.dtype}")
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    if a.shape != shape:
+        raise ValueError(f"{id}: the {what} must have shape {shape}, got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{id}: the {what} holds NaN or infinity")
+    return a
+
+
 class _Spec:
     def __init__(self, id, max_episode_steps):
         self.id, self.max_episode_steps = id, max_episode_steps
@@ -74,27 +98,15 @@ class MujocoEnv(gymnasium.Env if gymnasium else object):
         self.metadata = dict(self.metadata, render_fps=round(1 / self._env.dt))
 
     def reset(self, *, seed=None, options=None):
-        if seed is None:  # make(..., seed=S) seeds the first reset
-            seed, self._first_seed = getattr(self, "_first_seed", None), None
-        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
-                                 or seed < 0):
-            raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
+        seed = _seed_of(self, seed)
         if gymnasium:
             super().reset(seed=seed)
         if seed is not None:
-            self.action_space.seed(int(seed))
-        return self._env.reset(None if seed is None else int(seed)), {}
+            self.action_space.seed(seed)
+        return self._env.reset(seed), {}
 
     def step(self, action):
-        a = np.asarray(action)
-        if a.dtype.kind not in "fiub":
-            raise TypeError(f"{self._env.id}: the action must be numbers, got dtype {a.dtype}")
-        a = np.ascontiguousarray(a, dtype=np.float64)
-        if a.shape != self.action_space.shape:
-            raise ValueError(f"{self._env.id}: the action must have shape "
-                             f"{self.action_space.shape}, got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"{self._env.id}: the action holds NaN or infinity: {a}")
+        a = _checked("action", self._env.id, action, self.action_space.shape)
         obs, reward, terminated, truncated, info = self._env.step(a)
         return obs, reward, terminated, truncated, info
 
@@ -143,26 +155,13 @@ class VecEnv:
         self.spec = _Spec(self._vec.id, self._vec.time_limit)
 
     def reset(self, *, seed=None, options=None):
-        if seed is None:
-            seed, self._first_seed = getattr(self, "_first_seed", None), None
-        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
-                                 or seed < 0):
-            raise ValueError(f"seed must be a non-negative integer or None, got {seed!r}")
+        seed = _seed_of(self, seed)
         if seed is not None:
-            self.action_space.seed(int(seed))
-        return self._vec.reset(None if seed is None else int(seed)), {}
+            self.action_space.seed(seed)
+        return self._vec.reset(seed), {}
 
     def step(self, actions):
-        a = np.asarray(actions)
-        if a.dtype.kind not in "fiub":
-            raise TypeError(f"{self.spec.id}: the actions must be numbers, got dtype {a.dtype}")
-        a = np.ascontiguousarray(a, dtype=np.float64)
-        if a.shape != self.action_space.shape:
-            raise ValueError(f"{self.spec.id}: the actions must have shape "
-                             f"{self.action_space.shape}, got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"{self.spec.id}: the actions hold NaN or infinity")
-        return self._vec.step(a)
+        return self._vec.step(_checked("actions", self.spec.id, actions, self.action_space.shape))
 
     def close(self):
         pass
