@@ -255,6 +255,9 @@ const std::vector<Flag>& flags() {
        [](const TrainConfig& c) { return hidden_text(c.hidden); }, false, true, true},
       MDPO_ENUM(log_std_bound, "log-std-bound", "clamp ([-20, 2], SB3) or tanh ([-5, 2], CleanRL)",
                 kLogStdBounds),
+      MDPO_NUM(mean_bound, "mean-bound",
+               "clamp the policy's pre-squash mean to [-B, B] (rlkit's and CQL's 9, where tanh "
+               "is +-1 in float32); 0: not clamped (SB3, the released MDPO code)"),
       MDPO_NUM(squash_eps, "squash-eps",
                "log pi's squash term: 0 takes the exact log(1 - tanh(u)^2); eps in (0, 1) takes "
                "log(1 - a^2 + eps), bounded by -log eps where tanh saturates (SB2, SB3 and the "

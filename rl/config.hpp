@@ -76,6 +76,7 @@ struct TrainConfig {
   std::vector<Index> hidden = {256, 256};
   LogStdBound log_std_bound = LogStdBound::kClamp;
   double squash_eps = 0;  // of log pi's squash term: 0 exact, else log(1 - a^2 + eps)
+  double mean_bound = 0;  // the policy's pre-squash mean clamped to [-b, b]; 0: not clamped
   CoefLossForm coef_loss = CoefLossForm::kLog;
   LogType log_type = LogType::kQLog;  // MDPO's l_q: floored q-log (its code) or plain log
   // Set by presets (no flag): the released code's behaviour.

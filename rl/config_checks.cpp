@@ -150,6 +150,7 @@ void finalize(TrainConfig& c) {
           "--log-type log: is the plain log-density, for --bregman kl only (tsallis needs q-log)");
   require(c.policy_reg >= 0, "--policy-reg: must not be negative");
   require(c.squash_eps >= 0 && c.squash_eps < 1, "--squash-eps: must be in [0, 1)");
+  require(c.mean_bound >= 0 && c.mean_bound <= 100, "--mean-bound: must be in [0, 100]");
   if (!sac) {
     if (!c.lambda_) c.lambda_ = default_lambda(c.algo);
     require(c.lambda_->learned == (c.algo == Algo::kMdpoAuto),
@@ -186,6 +187,7 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   a.hidden = c.hidden;
   a.log_std_bound = c.log_std_bound;
   a.squash_eps = c.squash_eps;
+  a.mean_bound = c.mean_bound;
   a.gamma = c.gamma;
   a.tau = c.tau;
   a.policy_lr = c.policy_lr;

@@ -21,7 +21,9 @@ class Mdpo final : public Agent {
   Mdpo(const AgentConfig& c, std::uint64_t seed)
       : c_(c),
         init_(nn::Rng::stream(seed, "init")),
-        policy_(PolicyConfig{c.obs_dim, c.act_dim, c.hidden, c.log_std_bound, c.squash_eps}, init_),
+        policy_(PolicyConfig{c.obs_dim, c.act_dim, c.hidden, c.log_std_bound, c.squash_eps,
+                             c.mean_bound},
+                init_),
         old_policy_(policy_),
         q1_(sizes(c.obs_dim + c.act_dim), "q1", init_),
         q2_(sizes(c.obs_dim + c.act_dim), "q2", init_),

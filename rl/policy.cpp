@@ -20,6 +20,7 @@ TanhGaussianPolicy<T>::TanhGaussianPolicy(const PolicyConfig& config, nn::Rng& r
   if (!(config.squash_eps >= 0 && config.squash_eps < 1)) {
     throw std::invalid_argument(name + ": squash_eps must be in [0, 1)");
   }
+  if (!(config.mean_bound >= 0)) throw std::invalid_argument(name + ": mean_bound must be >= 0");
   std::vector<Index> sizes = {config.obs_dim};
   sizes.insert(sizes.end(), config.hidden.begin(), config.hidden.end());
   trunk_ = nn::MLP<T>(sizes, name + ".trunk", rng, /*relu_last=*/true);
@@ -34,8 +35,14 @@ PolicyDist<T> TanhGaussianPolicy<T>::dist(Tape<T>& t, Var<T> obs, Grad grad) {
                                 " columns, the policy takes " + std::to_string(config_.obs_dim));
   }
   Var<T> h = trunk_(t, obs, grad);
-  Var<T> mu = mu_head_(t, h, false, grad);
+  Var<T> mu = bound_mean(mu_head_(t, h, false, grad));
   return {mu, bound_log_std(log_std_head_(t, h, false, grad)), T(config_.squash_eps)};
+}
+
+template <class T>
+Var<T> TanhGaussianPolicy<T>::bound_mean(Var<T> raw) const {
+  if (config_.mean_bound <= 0) return raw;
+  return ad::clamp(raw, T(-config_.mean_bound), T(config_.mean_bound));
 }
 
 template <class T>
@@ -69,11 +76,11 @@ PolicySample<T> TanhGaussianPolicy<T>::sample_beside(Tape<T>& t, Var<T> obs, Var
   };
   Var<T> mu = heads(mu_head_, other.mu_head_);
   Var<T> raw = heads(log_std_head_, other.log_std_head_);
-  other_dist = {ad::slice_cols(mu, a, a), other.bound_log_std(ad::slice_cols(raw, a, a)),
-                T(other.config_.squash_eps)};
-  return sample_of(
-      {ad::slice_cols(mu, 0, a), bound_log_std(ad::slice_cols(raw, 0, a)), T(config_.squash_eps)},
-      obs, eps);
+  other_dist = {other.bound_mean(ad::slice_cols(mu, a, a)),
+                other.bound_log_std(ad::slice_cols(raw, a, a)), T(other.config_.squash_eps)};
+  return sample_of({bound_mean(ad::slice_cols(mu, 0, a)), bound_log_std(ad::slice_cols(raw, 0, a)),
+                    T(config_.squash_eps)},
+                   obs, eps);
 }
 
 template <class T>

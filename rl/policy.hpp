@@ -33,6 +33,10 @@ struct PolicyConfig {
   // log(1 - a^2 + eps), as SB2, SB3 and the released MDPO code do with 1e-6, which bounds the
   // term by -log eps where tanh saturates (ad::tanh_gaussian_log_prob).
   double squash_eps = 0;
+  // > 0: the pre-squash mean is clamped to [-mean_bound, mean_bound] (rlkit's and CQL's
+  // MEAN_MIN/MEAN_MAX = -+9: tanh(9) is the last value float32 tells from 1, so the action
+  // cannot change beyond it, while MDPO-Tsallis's l_2 still grows as cosh(2 mu); issue 31).
+  double mean_bound = 0;
 };
 
 // The Gaussian before the squash, per state: both B x A; squash_eps is its policy's.
@@ -74,6 +78,7 @@ class TanhGaussianPolicy {
 
  private:
   Var<T> bound_log_std(Var<T> raw) const;
+  Var<T> bound_mean(Var<T> raw) const;
   PolicySample<T> sample_of(const PolicyDist<T>& d, Var<T> obs, Var<T> eps) const;
 
   PolicyConfig config_;

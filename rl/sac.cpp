@@ -20,7 +20,9 @@ class Sac final : public Agent {
   Sac(const AgentConfig& c, std::uint64_t seed)
       : c_(c),
         init_(nn::Rng::stream(seed, "init")),
-        policy_(PolicyConfig{c.obs_dim, c.act_dim, c.hidden, c.log_std_bound, c.squash_eps}, init_),
+        policy_(PolicyConfig{c.obs_dim, c.act_dim, c.hidden, c.log_std_bound, c.squash_eps,
+                             c.mean_bound},
+                init_),
         q1_(critic_sizes(c), "q1", init_),
         q2_(critic_sizes(c), "q2", init_),
         q1_target_(q1_),

@@ -78,6 +78,38 @@ TEST_CASE("policy: no NaN or Inf for |u| up to 50 and log_std at both bounds") {
   }
 }
 
+// Issue 31's failing case: the paper sweep's MDPO-Tsallis seed 0 at env step 768,030, a state
+// whose pre-squash mean is -10.54 with sigma 0.92 and a typical draw (eps 0.145). Its l_2 was
+// 1.17e8, lambda l_2 = 2.3e7 in the V target. With --mean-bound 9 the mean is -9 and l_2 falls
+// by the factor cosh^2 gives, e^(2 * 1.54) ~ 20 at least; inside the bound nothing changes.
+TEST_CASE("policy: --mean-bound clamps a saturated mean and bounds MDPO-Tsallis's l_2 there") {
+  nn::Rng rng(3);
+  auto l2_of = [&](double mu, double bound) {
+    Policy p(PolicyConfig{kObs, kAct, {4}, LogStdBound::kClamp, 0, bound}, rng);
+    nn::ParameterSet<double> ps = p.parameters();
+    ps[2].value.setZero();  // mu head weight
+    ps[3].value.setConstant(mu);
+    ps[4].value.setZero();  // log_std head weight
+    ps[5].value.setConstant(std::log(0.92));
+    Tape<double> t;
+    M eps = M::Constant(kBatch, kAct, 0.145);
+    PolicySample<double> s = p.sample(t, t.input(ad::random_matrix(kBatch, kObs, 4)), t.input(eps));
+    const double l2 = q_log(s.log_prob_dims, 2.0).value()(0, 0);
+    return std::pair{l2, s.dist.mu.value()(0, 0)};
+  };
+  const auto [raw, raw_mu] = l2_of(-10.54, 0);
+  const auto [bounded, bounded_mu] = l2_of(-10.54, 9);
+  MESSAGE("l_2 at mu -10.54: " << raw << " unbounded, " << bounded << " with --mean-bound 9");
+  CHECK(raw_mu == -10.54);
+  CHECK(bounded_mu == -9);
+  CHECK(raw > 2e8);      // 1.17e8 in each of the 2 dimensions, as in the real event
+  CHECK(bounded < 1e8);  // e^(2 * 9) scale per dimension, not e^(2 * 10.54)
+  CHECK(raw / bounded > 20);
+  const auto [inside, inside_mu] = l2_of(-3.0, 9);
+  CHECK(inside == l2_of(-3.0, 0).first);  // the paper's loss, unchanged inside the bound
+  CHECK(inside_mu == -3.0);
+}
+
 TEST_CASE("policy: log_std bounds, clamp [-20, 2] or tanh-squashed into [-5, 2]") {
   nn::Rng rng(2);
   Tape<double> t;
