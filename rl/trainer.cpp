@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <ostream>
 
 #include "autodiff/threads.hpp"
@@ -30,6 +31,32 @@ namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;
 void on_signal(int sig) { g_stop_signal = sig; }
+
+// SIGINT and SIGTERM stop the loop at a step boundary while a run is on; the caller's handlers
+// come back however the run ends (an exception too: Python's Ctrl-C after a Diverged run).
+class StopSignals {
+ public:
+  StopSignals()
+      : old_int_(std::signal(SIGINT, on_signal)), old_term_(std::signal(SIGTERM, on_signal)) {
+    g_stop_signal = 0;
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
+
+std::unique_ptr<env::Env> new_env(const TrainConfig& c, const TrainHooks& hooks) {
+  std::unique_ptr<env::Env> e = hooks.make_env ? hooks.make_env() : env::make_env(c.env);
+  if (!e) throw UsageError("the run's environment factory made no environment");
+  return e;
+}
 
 std::unique_ptr<Agent> make_agent(const TrainConfig& c, const env::Env& e) {
   const AgentConfig a = agent_config(c, e.obs_dim(), e.act_dim());
@@ -57,11 +84,12 @@ Index fitting_capacity(std::int64_t capacity, const env::Env& e) {
 
 namespace detail {
 
-Trainer::Trainer(const TrainConfig& c, std::ostream& log)
+Trainer::Trainer(const TrainConfig& c, std::ostream& log, const TrainHooks& hooks)
     : c_(c),
       log_(log),
-      env_(env::make_env(c.env)),
-      eval_env_(env::make_env(c.env)),
+      hooks_(hooks),
+      env_(new_env(c, hooks)),
+      eval_env_(new_env(c, hooks)),
       agent_(make_agent(c, *env_)),
       buffer_(fitting_capacity(c.buffer_size, *env_), env_->obs_dim(), env_->act_dim()),
       explore_(nn::Rng::stream(c.seed, "explore")),
@@ -85,8 +113,7 @@ TrainResult Trainer::run() {
   begin();
   started_ = std::chrono::steady_clock::now();
   last_log_step_ = k_.step;
-  auto old_int = std::signal(SIGINT, on_signal);
-  auto old_term = std::signal(SIGTERM, on_signal);
+  std::optional<StopSignals> signals(std::in_place);
   TrainResult result{c_.run_dir, last_eval_, false};
   const bool pausing = c_.pause_at > 0 && c_.pause_at < c_.total_timesteps;
   const std::int64_t stop_at = pausing ? c_.pause_at : c_.total_timesteps;
@@ -94,12 +121,26 @@ TrainResult Trainer::run() {
   while (k_.step < stop_at) {
     env_step();
     if (k_.step > c_.learning_starts) update();
-    if (k_.step % c_.log_freq == 0) log_row();
-    if (k_.step % c_.eval_freq == 0) evaluation();
+    bool go_on = true;
+    if (k_.step % c_.log_freq == 0) {
+      log_row();
+      go_on = told(false);
+    }
+    if (k_.step % c_.eval_freq == 0) {
+      evaluation();
+      go_on = told(true) && go_on;
+    }
     if (reached_return()) {
       reached = true;
       log_ << "\nthe evaluation at step " << k_.step << " reached --stop-at-return "
            << detail::fmt(*c_.stop_at_return) << "; the run ends here\n";
+      break;
+    }
+    if (!go_on) {
+      checkpoint();
+      log_ << "\nstopped by the progress callback at step " << k_.step
+           << "; checkpoint written, continue with --resume\n";
+      result.stopped = true;
       break;
     }
     if (k_.step % c_.checkpoint_freq == 0) checkpoint();
@@ -113,17 +154,17 @@ TrainResult Trainer::run() {
     }
   }
   result.step = k_.step;
-  if (!result.interrupted && pausing && !reached) {
+  const bool ended = result.interrupted || result.stopped;  // with a checkpoint already
+  if (!ended && pausing && !reached) {
     checkpoint();
     log_ << "\npaused at step " << k_.step << " (--pause-at " << c_.pause_at
          << "); checkpoint written, continue with --resume\n";
     result.paused = true;
-  } else if (!result.interrupted) {
+  } else if (!ended) {
     save_final();
   }
   // Restored only now: a signal during the final writes lets them finish (they are atomic).
-  std::signal(SIGINT, old_int);
-  std::signal(SIGTERM, old_term);
+  signals.reset();
   result.last_eval = last_eval_;
   return result;
 }
@@ -297,6 +338,17 @@ void Trainer::evaluation() {
   files_.append_eval(k_.step, last_eval_);
 }
 
+bool Trainer::told(bool evaluated) {
+  if (!hooks_.on_progress) return true;
+  TrainProgress p;
+  p.step = k_.step;
+  p.episodes = k_.episodes;
+  p.updates = k_.updates;
+  p.evaluated = evaluated;
+  p.last_eval = last_eval_;
+  return hooks_.on_progress(p);
+}
+
 // Whether the latest evaluation, just made, reached --stop-at-return.
 bool Trainer::reached_return() const {
   if (!c_.stop_at_return || k_.step % c_.eval_freq != 0 || last_eval_.empty()) {
@@ -307,8 +359,8 @@ bool Trainer::reached_return() const {
 
 }  // namespace detail
 
-TrainResult train(const TrainConfig& c, std::ostream& log) {
-  detail::Trainer t(c, log);
+TrainResult train(const TrainConfig& c, std::ostream& log, const TrainHooks& hooks) {
+  detail::Trainer t(c, log, hooks);
   return t.run();
 }
 

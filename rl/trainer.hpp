@@ -2,7 +2,9 @@
 // progress.csv and eval.csv, atomic checkpoints, exact resume, and a final policy file.
 #pragma once
 
+#include <functional>
 #include <iosfwd>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,6 +21,7 @@ struct TrainResult {
   std::vector<double> last_eval;  // the returns of the last evaluation
   bool interrupted = false;       // stopped by SIGINT/SIGTERM after writing a checkpoint
   bool paused = false;            // stopped at --pause-at after writing a checkpoint
+  bool stopped = false;           // stopped by TrainHooks::on_progress after a checkpoint
   std::int64_t step = 0;          // the env step it stopped at
   int signal = 0;                 // which one
 };
@@ -31,7 +34,25 @@ class Diverged : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Where a run stands, for TrainHooks::on_progress.
+struct TrainProgress {
+  std::int64_t step = 0, episodes = 0, updates = 0;
+  bool evaluated = false;         // called after an evaluation, else after a progress row
+  std::vector<double> last_eval;  // the returns of the last evaluation (empty before one)
+};
+
+// What a caller adds to a run (the Python module does): environments of its own, and a
+// function told of its progress.
+struct TrainHooks {
+  // Makes the training env, and, called a second time, the evaluation env; unset:
+  // env::make_env(c.env). Both must have the sizes and bounds of one task.
+  std::function<std::unique_ptr<env::Env>()> make_env;
+  // Called after each progress row (--log-freq) and each evaluation; false stops the run at
+  // that step with a checkpoint (TrainResult::stopped), which --resume continues.
+  std::function<bool(const TrainProgress&)> on_progress;
+};
+
 // c must have been through finalize(). Progress goes to `log`.
-TrainResult train(const TrainConfig& c, std::ostream& log);
+TrainResult train(const TrainConfig& c, std::ostream& log, const TrainHooks& hooks = {});
 
 }  // namespace mdpo::rl

@@ -21,7 +21,7 @@ namespace mdpo::rl::detail {
 
 class Trainer {
  public:
-  Trainer(const TrainConfig& c, std::ostream& log);
+  Trainer(const TrainConfig& c, std::ostream& log, const TrainHooks& hooks);
   TrainResult run();
 
  private:
@@ -36,6 +36,7 @@ class Trainer {
   static double mean(const std::vector<double>& v);
   void evaluation();
   bool reached_return() const;
+  bool told(bool evaluated);  // hooks_.on_progress; false: stop here
 
   // The run's files (trainer_checkpoint.cpp).
   // Starts the run's files, starts again a run stopped before its first checkpoint, or resumes.
@@ -49,6 +50,7 @@ class Trainer {
 
   TrainConfig c_;
   std::ostream& log_;
+  const TrainHooks& hooks_;  // the caller's, alive for the whole run
   std::unique_ptr<env::Env> env_, eval_env_;
   std::unique_ptr<Agent> agent_;
   ReplayBuffer buffer_;

@@ -13,65 +13,12 @@
 #include "mujoco_env/env.hpp"
 #include "nn/archive.hpp"
 #include "rl/trainer.hpp"
+#include "tests/rl/train_helpers.hpp"
 
 namespace mdpo::rl {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string temp_dir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("mdpo_train_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p.string();
-}
-
-// A CSV without its last `drop` columns (the wall-clock ones).
-std::string csv_without(const std::string& path, int drop) {
-  std::ifstream in(path);
-  std::string line, out;
-  while (std::getline(in, line)) {
-    for (int k = 0; k < drop; ++k) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
-
-TrainConfig small(const std::string& algo, const std::string& dir, std::int64_t total,
-                  const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {"--algo",
-                                   algo,
-                                   "--env",
-                                   "InvertedPendulum-v4",
-                                   "--total-timesteps",
-                                   std::to_string(total),
-                                   "--learning-starts",
-                                   "300",
-                                   "--eval-freq",
-                                   "400",
-                                   "--eval-episodes",
-                                   "2",
-                                   "--log-freq",
-                                   "200",
-                                   "--checkpoint-freq",
-                                   "700",
-                                   "--hidden",
-                                   "32,32",
-                                   "--batch-size",
-                                   "64",
-                                   "--buffer-size",
-                                   "5000",
-                                   "--seed",
-                                   "3",
-                                   "--run-dir",
-                                   dir};
-  args.insert(args.end(), extra.begin(), extra.end());
-  TrainConfig c = parse_train_args(args);
-  finalize(c);
-  return c;
-}
-
-std::ostringstream quiet;
 
 TEST_CASE("train: two runs with the same seed write identical CSVs (wall clock aside)") {
   for (const char* algo : {"sac", "mdpo", "mdpo-auto"}) {
