@@ -1,7 +1,7 @@
 # The Python module mdpo (issue 32): the C++ half _mdpo (pybind11) and the pure-Python package
 # python/mdpo/, assembled in <build>/python/mdpo so that PYTHONPATH=<build>/python imports it
 # from the build tree, and installed where Debian's python3 looks (MDPO_PYTHON_INSTALL_DIR).
-pybind11_add_module(_mdpo bindings.cpp)
+pybind11_add_module(_mdpo bindings.cpp object_env.cpp)
 target_link_libraries(_mdpo PRIVATE mdpo::rl mdpo::env)
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/mdpo)
 set_target_properties(_mdpo PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})

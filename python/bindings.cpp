@@ -17,6 +17,7 @@
 #include "mujoco_env/env.hpp"
 #include "mujoco_env/render.hpp"
 #include "nn/archive.hpp"
+#include "python/object_env.hpp"
 #include "rl/config.hpp"
 #include "rl/evaluate.hpp"
 #include "rl/trainer.hpp"
@@ -172,35 +173,83 @@ class PyVecEnv {
 };
 
 // `mdpo train` with these arguments (the CLI's flag names and table), in this process, the GIL
-// released: the same run folder as the command writes. Its progress lines go to stderr.
-py::dict train(const std::vector<std::string>& args) {
+// released: the same run folder as the command writes. Its progress lines go to stderr. With
+// `env` (and `eval_env`), Python objects with Gymnasium's API are the run's two environments;
+// `callback(progress: dict)` is called after each progress row and evaluation, and False stops
+// the run with a checkpoint.
+py::dict train(const std::vector<std::string>& args, py::object env, py::object eval_env,
+               py::object callback) {
   const mdpo::rl::TrainConfig c = mdpo::rl::train_config(args);
+  mdpo::rl::TrainHooks hooks;
+  if (!env.is_none()) {
+    if (eval_env.is_none()) throw std::invalid_argument("train: env needs an eval_env beside it");
+    // The first env made is the training env, the second the evaluation env. The objects are
+    // borrowed under the GIL here, before the trainer runs without it.
+    hooks.make_env = [objects = std::vector<py::handle>{env, eval_env}, made = std::size_t(0),
+                      id = c.env]() mutable -> std::unique_ptr<Env> {
+      py::gil_scoped_acquire gil;
+      return std::make_unique<mdpo::python::ObjectEnv>(
+          py::reinterpret_borrow<py::object>(objects.at(made++)), id);
+    };
+  }
+  if (!callback.is_none()) {
+    hooks.on_progress = [&callback](const mdpo::rl::TrainProgress& p) {
+      py::gil_scoped_acquire gil;
+      py::dict d;
+      d["step"] = p.step;
+      d["episodes"] = p.episodes;
+      d["updates"] = p.updates;
+      d["evaluated"] = p.evaluated;
+      d["last_eval"] = p.last_eval;
+      const py::object r = callback(d);
+      return r.is_none() || r.cast<bool>();
+    };
+  }
   mdpo::rl::TrainResult r;
   {
     py::gil_scoped_release free;
-    r = mdpo::rl::train(c, std::cerr);
+    r = mdpo::rl::train(c, std::cerr, hooks);
   }
   py::dict out;
   out["run_dir"] = r.run_dir;
   out["last_eval"] = r.last_eval;
   out["interrupted"] = r.interrupted;
   out["paused"] = r.paused;
+  out["stopped"] = r.stopped;
   out["step"] = r.step;
   out["signal"] = r.signal;
   return out;
 }
 
-// A saved policy's deterministic (tanh(mu)) or sampled actions, in its task's bounds.
+// A saved policy's deterministic (tanh(mu)) or sampled actions, in its task's bounds: a built-in
+// task's, or, for a policy trained on a Python env, the `low` and `high` given.
 class PyPolicy {
  public:
-  explicit PyPolicy(const std::string& path)
-      : saved_(mdpo::rl::load_saved_policy(path)), env_(mdpo::env::make_env(saved_.env_id)) {}
+  PyPolicy(const std::string& path, std::optional<std::vector<double>> low,
+           std::optional<std::vector<double>> high)
+      : saved_(mdpo::rl::load_saved_policy(path, !low && !high)) {
+    const auto a = static_cast<std::size_t>(saved_.policy.config().act_dim);
+    if (low || high) {
+      if (!low || !high || low->size() != a || high->size() != a) {
+        throw std::invalid_argument("the action bounds must be two arrays of " + std::to_string(a) +
+                                    " values");
+      }
+      low_ = *low, high_ = *high;
+      return;
+    }
+    env_ = mdpo::env::make_env(saved_.env_id);
+    low_ = env_->action_low(), high_ = env_->action_high();
+  }
   const std::string& env_id() const { return saved_.env_id; }
 
   // `mdpo eval`: deterministic episodes from `seed`; with files (.mp4, .gif), recorded there.
   std::vector<double> evaluate(int episodes, std::uint64_t seed,
                                const std::vector<std::string>& files, int width, int height) {
     if (episodes < 1) throw std::invalid_argument("evaluate: episodes must be at least 1");
+    if (!env_) {
+      throw std::invalid_argument("evaluate: " + saved_.env_id +
+                                  " is not a built-in task; step your env with predict()");
+    }
     mdpo::rl::VideoOptions video;
     video.files = files;
     video.width = width;
@@ -227,7 +276,8 @@ class PyPolicy {
   // obs: (n, obs_dim) float64; noise: (n, act_dim) standard normal, for sampled actions.
   py::array_t<double> act(const py::array_t<double, py::array::c_style>& obs, bool deterministic,
                           std::optional<py::array_t<double, py::array::c_style>> noise) {
-    const int d = env_->obs_dim(), a = env_->act_dim();
+    const int d = static_cast<int>(saved_.policy.config().obs_dim);
+    const int a = static_cast<int>(low_.size());
     if (obs.ndim() != 2 || obs.shape(1) != d) {
       throw std::invalid_argument(saved_.env_id + ": observations must have shape (n, " +
                                   std::to_string(d) + ")");
@@ -240,21 +290,22 @@ class PyPolicy {
                                   ")");
     }
     py::array_t<double> out({n, static_cast<py::ssize_t>(a)});
-    std::vector<double> env_action(static_cast<std::size_t>(a));
     for (py::ssize_t i = 0; i < n; ++i) {
       for (int j = 0; j < d; ++j) o(0, j) = static_cast<float>(obs.at(i, j));
       if (!deterministic)
         for (int j = 0; j < a; ++j) eps(0, j) = static_cast<float>(noise->at(i, j));
       mdpo::rl::policy_action(saved_.policy, tape_, o, eps, deterministic, action);
-      mdpo::rl::to_env_action(*env_, action, env_action);
-      std::copy(env_action.begin(), env_action.end(), out.mutable_data(i, 0));
+      for (int j = 0; j < a; ++j) {
+        out.mutable_at(i, j) = mdpo::rl::to_bounds(action(0, j), low_[j], high_[j]);
+      }
     }
     return out;
   }
 
  private:
   mdpo::rl::SavedPolicy saved_;
-  std::unique_ptr<Env> env_;
+  std::unique_ptr<Env> env_;  // a built-in task's, for evaluate(); none for a Python env's policy
+  std::vector<double> low_, high_;
   mdpo::ad::Tape<float> tape_;
 };
 
@@ -267,14 +318,20 @@ PYBIND11_MODULE(_mdpo, m) {
   py::register_exception<mdpo::rl::UsageError>(m, "UsageError", PyExc_ValueError);
   py::register_exception<mdpo::nn::FormatError>(m, "FormatError", PyExc_ValueError);
   py::register_exception<mdpo::rl::Diverged>(m, "Diverged", PyExc_FloatingPointError);
-  m.def("train", &train, py::arg("args"), "mdpo train ARGS in this process");
+  m.def("train", &train, py::arg("args"), py::arg("env") = py::none(),
+        py::arg("eval_env") = py::none(), py::arg("callback") = py::none(),
+        "mdpo train ARGS in this process");
   m.def("train_help", &mdpo::rl::train_help);
+  m.def("save_policy", &mdpo::rl::save_policy_file, py::arg("source"), py::arg("path"),
+        "the policy of a run folder or file, alone, as a policy file (atomic)");
   m.def("check_train_args", [](const std::vector<std::string>& args) {
     mdpo::rl::TrainConfig c = mdpo::rl::parse_train_args(args);
     mdpo::rl::finalize(c);
   });
   py::class_<PyPolicy>(m, "Policy")
-      .def(py::init<const std::string&>(), py::arg("path"))
+      .def(py::init<const std::string&, std::optional<std::vector<double>>,
+                    std::optional<std::vector<double>>>(),
+           py::arg("path"), py::arg("low") = py::none(), py::arg("high") = py::none())
       .def_property_readonly("env_id", &PyPolicy::env_id)
       .def("parameters", &PyPolicy::parameters)
       .def("evaluate", &PyPolicy::evaluate, py::arg("episodes") = 10, py::arg("seed") = 12345,

@@ -51,12 +51,18 @@ std::vector<double> evaluate_policy(TanhGaussianPolicy<float>& policy, env::Env&
   return returns;
 }
 
-SavedPolicy load_saved_policy(const std::string& path) {
-  std::string file = path;
-  if (fs::is_directory(path)) {
-    file = fs::exists(fs::path(path) / "policy.bin") ? (fs::path(path) / "policy.bin").string()
-                                                     : (fs::path(path) / "checkpoint.bin").string();
-  }
+namespace {
+
+std::string policy_file_of(const std::string& path) {
+  if (!fs::is_directory(path)) return path;
+  return fs::exists(fs::path(path) / "policy.bin") ? (fs::path(path) / "policy.bin").string()
+                                                   : (fs::path(path) / "checkpoint.bin").string();
+}
+
+}  // namespace
+
+SavedPolicy load_saved_policy(const std::string& path, bool check_env) {
+  const std::string file = policy_file_of(path);
   const nn::TensorArchive a = nn::TensorArchive::load(file);
   PolicyConfig pc;
   SavedPolicy saved;
@@ -64,11 +70,33 @@ SavedPolicy load_saved_policy(const std::string& path) {
   nn::Rng unused(0);
   saved.policy = TanhGaussianPolicy<float>(pc, unused);
   nn::load_parameters(a, "", saved.policy.parameters());
+  if (!check_env) return saved;
   auto e = env::make_env(saved.env_id);
   if (e->obs_dim() != pc.obs_dim || e->act_dim() != pc.act_dim) {
     throw nn::FormatError(file + ": the policy's sizes do not fit " + saved.env_id);
   }
   return saved;
+}
+
+void save_policy_file(const std::string& from, const std::string& to) {
+  const nn::TensorArchive a = nn::TensorArchive::load(policy_file_of(from));
+  PolicyConfig pc;
+  std::string env_id;
+  read_policy_meta(a, pc, env_id);  // checks the meta before anything is written
+  nn::Rng unused(0);
+  TanhGaussianPolicy<float> policy(pc, unused);
+  nn::load_parameters(a, "", policy.parameters());
+  nn::TensorArchive out;
+  nn::save_parameters(out, "", policy.parameters());
+  for (const std::string& name : a.names()) {
+    if (name.rfind("meta.", 0) != 0) continue;
+    if (name == "meta.obs_dim" || name == "meta.act_dim") {
+      out.put_int(name, a.get_int(name));
+    } else {
+      out.put_string(name, a.get_string(name));
+    }
+  }
+  out.save(to);
 }
 
 std::vector<double> evaluate_saved_policy(const std::string& path, int episodes, std::uint64_t seed,

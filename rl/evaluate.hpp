@@ -35,7 +35,12 @@ struct SavedPolicy {
   TanhGaussianPolicy<float> policy;
   std::string env_id;
 };
-SavedPolicy load_saved_policy(const std::string& path);
+// check_env: the policy's sizes must fit its built-in task (false for a policy trained on a
+// caller's own env, which has no built-in task).
+SavedPolicy load_saved_policy(const std::string& path, bool check_env = true);
+// The policy of `from` (a run folder, its policy.bin or checkpoint.bin) alone, as a policy file
+// at `to` (atomic): what `mdpo eval` and load_saved_policy read.
+void save_policy_file(const std::string& from, const std::string& to);
 
 // A policy's action in [-1, 1] as the env's action in [low, high].
 void to_env_action(const env::Env& e, const Matrix<float>& a, std::vector<double>& out);

@@ -2,6 +2,7 @@
 of names here). Each keyword is a flag, `_` for `-`: Agent("sac", env="Hopper-v4", seed=0,
 learning_starts=1000, hidden=[64, 64]). The run itself is the C++ trainer in this process, the
 GIL released, writing the same run folder as `mdpo train`."""
+import copy
 import os
 
 import numpy as np
@@ -30,11 +31,36 @@ def _args(settings):
     return out
 
 
+def _env_id(env):
+    """The name a Python env's run goes by: its spec's id, else its class's name."""
+    spec = getattr(env, "spec", None)
+    name = getattr(spec, "id", None) or type(env).__name__
+    return str(name).replace("/", "_").replace(":", "_")
+
+
+def _bounds(env):
+    if env is None:
+        return {}
+    space = env.action_space
+    return {"low": np.asarray(space.low, dtype=np.float64).reshape(-1).tolist(),
+            "high": np.asarray(space.high, dtype=np.float64).reshape(-1).tolist()}
+
+
 class Agent:
     """An algorithm ("sac", "mdpo", "mdpo-auto") on a task, with `mdpo train`'s settings.
-    `config` is a JSON file or a dict of the same names (flags given here override it)."""
+    `env` is a built-in task's id, or any object with Gymnasium's API and Box spaces (the
+    trainer steps it through the binding). `config` is a JSON file or a dict of the same names
+    (flags given here override it)."""
 
     def __init__(self, algo="mdpo-auto", env="Walker2d-v4", seed=0, config=None, **settings):
+        self._env = None
+        if not isinstance(env, str):
+            if not (hasattr(env, "reset") and hasattr(env, "step")
+                    and hasattr(env, "action_space") and hasattr(env, "observation_space")):
+                raise TypeError("env must be a task id or an object with Gymnasium's API "
+                                f"(reset, step, action_space, observation_space), got "
+                                f"{type(env).__name__}")
+            self._env, env = env, _env_id(env)
         self._args = []
         if isinstance(config, (str, os.PathLike)):
             self._args += ["--config", os.fspath(config)]
@@ -48,12 +74,17 @@ class Agent:
         _mdpo.check_train_args(self._args + ["--total-timesteps", "1"])
         self.run_dir = None
         self._policy = None
+        self.stopped = False
 
-    def learn(self, total_timesteps, run_dir=None, resume=False):
+    def learn(self, total_timesteps, run_dir=None, resume=False, callback=None, eval_env=None):
         """Trains to `total_timesteps` env steps into `run_dir` (default: runs/{env}__{algo}__
         {seed}__{time}), or, with resume=True, continues the run in `run_dir` from its
         checkpoint. Ctrl-C stops at the next step with a checkpoint and raises
-        KeyboardInterrupt; learn(..., resume=True) then goes on from it."""
+        KeyboardInterrupt; learn(..., resume=True) then goes on from it.
+        callback(progress) is called after each progress row (--log-freq) and evaluation, with
+        a dict (step, episodes, updates, evaluated, last_eval); returning False stops the run
+        there with a checkpoint (self.stopped is then True). A Python env is evaluated on
+        `eval_env`, by default a deep copy of it."""
         if resume:
             if run_dir is None:
                 raise ValueError("resume=True needs the run_dir to continue")
@@ -63,8 +94,20 @@ class Agent:
             args = self._args + ["--total-timesteps", str(int(total_timesteps))]
             if run_dir is not None:
                 args += ["--run-dir", os.fspath(run_dir)]
-        r = _mdpo.train(args)
+        env = eval_env_ = None
+        if self._env is not None:
+            env, eval_env_ = self._env, eval_env
+            if eval_env_ is None:
+                try:
+                    eval_env_ = copy.deepcopy(env)
+                except Exception as e:
+                    raise TypeError(f"learn: the env cannot be deep-copied for evaluation ({e}); "
+                                    "give eval_env=") from None
+        elif eval_env is not None:
+            raise ValueError("learn: eval_env is for a Python env; a built-in task makes its own")
+        r = _mdpo.train(args, env, eval_env_, callback)
         self.run_dir, self._policy = r["run_dir"], None
+        self.stopped = r["stopped"]
         if r["interrupted"]:
             raise KeyboardInterrupt(f"stopped by signal {r['signal']} at step {r['step']}: "
                                     f"checkpoint written in {self.run_dir}")
@@ -77,18 +120,26 @@ class Agent:
         Generator)."""
         if self.run_dir is None:
             raise RuntimeError("predict: nothing learned or loaded yet")
-        if self._policy is None:
-            self._policy = _mdpo.Policy(self.run_dir)
-        return _predict(self._policy, obs, deterministic, rng)
+        return _predict(self._loaded(), obs, deterministic, rng)
 
     def policy_state_dict(self):
         """The trained policy's parameters as NumPy arrays with PyTorch's names and shapes
         (see _state_dict for the torch model they load into)."""
         if self.run_dir is None:
             raise RuntimeError("policy_state_dict: nothing learned or loaded yet")
+        return _state_dict(self._loaded())
+
+    def save(self, path):
+        """The trained policy alone, as a policy file (what `mdpo eval` and mdpo.load read),
+        written atomically; from the run's policy.bin, or its checkpoint if it was stopped."""
+        if self.run_dir is None:
+            raise RuntimeError("save: nothing learned or loaded yet")
+        _mdpo.save_policy(self.run_dir, os.fspath(path))
+
+    def _loaded(self):
         if self._policy is None:
-            self._policy = _mdpo.Policy(self.run_dir)
-        return _state_dict(self._policy)
+            self._policy = _mdpo.Policy(self.run_dir, **_bounds(self._env))
+        return self._policy
 
 
 def _state_dict(policy):
@@ -124,10 +175,11 @@ def _act_dim(policy, o):
 
 
 class LoadedPolicy:
-    """A saved policy (a run folder or a policy file): predict only."""
+    """A saved policy (a run folder or a policy file): predict only. A policy trained on a
+    Python env takes that env (or one with its action space) for the action bounds."""
 
-    def __init__(self, path):
-        self._policy = _mdpo.Policy(os.fspath(path))
+    def __init__(self, path, env=None):
+        self._policy = _mdpo.Policy(os.fspath(path), **_bounds(env))
         self.run_dir, self.env_id = os.fspath(path), self._policy.env_id
 
     def predict(self, obs, deterministic=True, rng=None):
@@ -143,6 +195,7 @@ class LoadedPolicy:
         return list(self._policy.evaluate(int(episodes), int(seed), files, width, height))
 
 
-def load(path):
-    """The policy of a run folder (policy.bin, else its checkpoint) or of a policy file."""
-    return LoadedPolicy(path)
+def load(path, env=None):
+    """The policy of a run folder (policy.bin, else its checkpoint) or of a policy file; `env`
+    for one trained on a Python env (its action bounds)."""
+    return LoadedPolicy(path, env)
