@@ -125,5 +125,5 @@ if(MDPO_PYTHON)
   add_test(NAME "${name}"
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
   set_tests_properties("${name}" PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MDPO_BIN=$<TARGET_FILE:mdpo>")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MDPO_BIN=$<TARGET_FILE:mdpo>;MDPO_BUILD=${PROJECT_BINARY_DIR}")
 endif()

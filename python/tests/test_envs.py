@@ -1,5 +1,8 @@
 """The Python module's environments (issue 32): Gymnasium's API over the C++ tasks, the same
 numbers as the C++ envs for the same seed and actions, and bad input as Python exceptions."""
+import os
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -140,3 +143,21 @@ def test_make_vec_refuses_bad_actions_and_sizes():
         vec.step(np.full((2, 3), np.nan))
     with pytest.raises(ValueError, match="at least 1"):
         mdpo.make_vec("Hopper-v4", 0)
+
+
+def test_cmake_install_puts_a_module_that_python_imports(tmp_path):
+    """`cmake --install` into a prefix: Debian's python3 imports mdpo from
+    <prefix>/lib/python3/dist-packages alone (not the build tree) and steps a task."""
+    build = os.environ.get("MDPO_BUILD")
+    if not build:
+        pytest.skip("MDPO_BUILD (the build folder) is not set; CTest sets it")
+    prefix = tmp_path / "prefix"
+    subprocess.run(["cmake", "--install", build, "--prefix", str(prefix)], check=True,
+                   capture_output=True)
+    site = prefix / "lib" / "python3" / "dist-packages"
+    code = ("import mdpo, os; e = mdpo.make('Hopper-v4', seed=0); e.reset(); "
+            "print(os.path.dirname(mdpo.__file__), e.step(e.action_space.sample())[1])")
+    out = subprocess.run(["/usr/bin/python3", "-c", code], check=True, capture_output=True,
+                         text=True, env={"PYTHONPATH": str(site), "PATH": os.environ["PATH"]},
+                         cwd=str(tmp_path)).stdout
+    assert out.split()[0] == str(site / "mdpo")
