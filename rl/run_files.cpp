@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -216,6 +217,8 @@ void put_policy_meta(nn::TensorArchive& a, const TrainConfig& c, Index obs_dim, 
   a.put_string("meta.log_std_bound", name_of(c.log_std_bound));
   a.put_int("meta.obs_dim", obs_dim);
   a.put_int("meta.act_dim", act_dim);
+  // Only where set, so that a run without it writes the files it always wrote.
+  if (c.mean_bound > 0) a.put_string("meta.mean_bound", num(c.mean_bound));
 }
 
 void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string& env_id) {
@@ -239,6 +242,14 @@ void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string&
     pc = PolicyConfig{obs_dim, act_dim, parse_hidden(a.get_string("meta.hidden")), log_std_bound};
   } catch (const UsageError& e) {
     throw nn::FormatError(std::string("policy: bad network settings in meta: ") + e.what());
+  }
+  if (a.contains("meta.mean_bound")) {  // --mean-bound: the trained policy's own clamp
+    const std::string b = a.get_string("meta.mean_bound");
+    char* end = nullptr;
+    pc.mean_bound = std::strtod(b.c_str(), &end);
+    if (b.empty() || *end != '\0' || !(pc.mean_bound > 0 && pc.mean_bound <= 100)) {
+      throw nn::FormatError("policy: bad meta.mean_bound '" + b + "'");
+    }
   }
 }
 

@@ -43,6 +43,7 @@ add_executable(rl_tests
   rl/test_replay.cpp
   rl/test_train.cpp
   rl/test_train_hooks.cpp
+  rl/test_policy_file.cpp
 )
 target_link_libraries(rl_tests PRIVATE mdpo::rl doctest::doctest)
 mdpo_discover_tests(rl_tests)
