@@ -111,6 +111,8 @@ add_test(NAME "sweep: restore takes runs finished elsewhere as finished, the res
 add_test(NAME "sweep: aggregate's final return and wall time count the runs that reached the end"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_aggregate.sh
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_aggregate)
+add_test(NAME "scripts/plot-run: a run's learning curve; a folder without one gets one line"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_plot_run.sh)
 add_test(NAME "sweep: the bf16 learning check's table (examples/results/bf16/summary.py)"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_bf16_summary.sh
           ${CMAKE_CURRENT_BINARY_DIR}/bf16_summary)
