@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The shipped policies (examples/policies, issue 30): every one loads in `mdpo eval` on a fresh
+# clone and, over its 3 recorded episodes, returns what policies.json records, within the
+# 10-episode spread of its run's evaluation at that step. And one gives a video.
+#   tests/rl/test_policies.sh MDPO_BINARY
+set -euo pipefail
+mdpo=$1
+root=$(cd "$(dirname "$0")/../.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+/usr/bin/python3 - "$mdpo" "$root/examples/policies" <<'PY'
+import json, re, subprocess, sys
+mdpo, folder = sys.argv[1], sys.argv[2]
+policies = json.load(open(f"{folder}/policies.json"))["policies"]
+assert len(policies) >= 4, "fewer shipped policies than the table had"
+for p in policies:
+    c = p["check"]
+    out = subprocess.run([mdpo, "eval", f"{folder}/{p['file']}", "--episodes", str(c["episodes"]),
+                          "--seed", str(c["seed"])], capture_output=True, text=True, check=True).stdout
+    got = [float(x) for x in re.findall(r"episode \d+: return (\S+)", out)]
+    want = sum(c["returns"]) / len(c["returns"])
+    mean = sum(got) / len(got)
+    ok = abs(mean - want) <= p["eval_10"]["std"]
+    print(f"{p['file']}: {mean:.2f} against {want:.2f} (spread {p['eval_10']['std']}): "
+          f"{'ok' if ok else 'FAILED'}")
+    assert ok and len(got) == c["episodes"]
+PY
+if command -v ffmpeg > /dev/null; then
+  "$mdpo" eval "$root/examples/policies/sac__HalfCheetah-v4.bin" --episodes 1 --video "$work/v.mp4" \
+    > /dev/null
+  [[ -s $work/v.mp4 ]]
+fi
+echo "shipped policies: ok"
