@@ -45,9 +45,13 @@ printf 'start_step,end_step,cpu_s,wall_s\n500000,3000000,2500,3000\n3000000,3000
   > "$work/runs/mdpo__Hopper-v4__seed1/cpu.csv"
 # sac seed 2: a process that only evaluated (resumed at its last step) covers no steps.
 printf 'start_step,end_step,cpu_s,wall_s\n1000000,1000000,1.5,2\n' > "$work/runs/sac__Hopper-v4__seed2/cpu.csv"
+# ... and it settled as diverged (mdpo's exit-2 line); sac seed 1 failed otherwise.
+echo "mdpo: step 1000000: the critic loss is infinite; stopped (the last checkpoint is intact)" \
+  > "$work/runs/sac__Hopper-v4__seed2/failed"
+echo "mdpo: cannot write checkpoint.bin: No space left on device" > "$work/runs/sac__Hopper-v4__seed1/failed"
 "$root/scripts/aggregate" "$work" --out "$work/fig" --budgets 1000000,3000000 > "$work/log" ||
   fail "aggregate: $(tail -1 "$work/log")"
-row=$(grep "^| sac |" "$work/fig/results.md") || fail "no sac row in $(cat "$work/fig/results.md")"
+row=$(grep "^| sac | Hopper-v4 |" "$work/fig/results.md") || fail "no sac row in $(cat "$work/fig/results.md")"
 # n = 2 at the end: mean 400 ± 1.96 * 141.42 / sqrt 2 = 196.0
 [[ $row == *"| 3 | 400.0 ± 196.0 (n=2) | 3,000,000 |"* ]] || fail "final return: $row"
 [[ $row == *"| 70.0 ± 58.8 (n=3) | 400.0 ± 196.0 (n=2) |"* ]] || fail "budgets: $row"
@@ -77,6 +81,13 @@ grep -q "^| mdpo (Hopper-v4) | 1 | 50.0 | 300.0 | 3,000,000 | 300.0 | 143.3 | 30
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
 grep -q "^In CPU time (3 runs' cpu.csv): 5,500,000 env steps in 2.2 h, 696 env steps per CPU second.$" \
   "$work/fig/results.md" || fail "CPU time: $(grep '^In CPU' "$work/fig/results.md")"
+# Divergences and spikes per algorithm: mdpo seed 0's 5e4 window at 2M is one (its 9e21 at 50k
+# is before 100k), seed 1's window means stay below 1e4; sac seed 2 diverged, seed 1's failure
+# was a full disk, and sac's progress rows have no critic loss.
+grep -q "^| mdpo | 1 | 2 | 0 | 1 of 2 | 1 |$" "$work/fig/results.md" ||
+  fail "stability: $(grep -A4 '^## Divergences' "$work/fig/results.md")"
+grep -q "^| sac | 1 | 3 | 1 | 0 of 3 | 0 |$" "$work/fig/results.md" ||
+  fail "stability: $(grep -A4 '^## Divergences' "$work/fig/results.md")"
 # Its header and separator have as many columns as its rows.
 awk -F'|' '/^## Runs/ { on = 1 } on && /^\|/ { n[NF]++ } END { exit length(n) != 1 }' \
   "$work/fig/results.md" || fail "the runs table's columns: $(sed -n '/## Runs/,$p' "$work/fig/results.md")"
