@@ -41,6 +41,7 @@ void each_diagnostic(C& k, F&& on_double) {
   on_double("actor_grad_norm", d.actor_grad_norm);
   on_double("critic_grad_norm", d.critic_grad_norm);
   on_double("critic_loss_max", d.critic_loss_max);
+  on_double("mu_abs_max", d.mu_abs_max);
 }
 
 }  // namespace

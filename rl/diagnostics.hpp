@@ -27,6 +27,8 @@ struct UpdateDiagnostics {
   double actor_grad_norm = 0;   // norm of the policy's gradient
   double critic_grad_norm = 0;  // norm of the critics' (MDPO: and V's) gradient
   double critic_loss_max = 0;   // the critic loss itself, whose window mean would hide a spike
+  double mu_abs_max = 0;        // max |pre-squash mean| at the batch states: tanh(mu) is +-1 in
+                                // float32 from 9.01, where MDPO-Tsallis's l_2 grows as cosh 2mu
 
   // Folds one update into a window; `first`: the window's first update.
   void merge(const UpdateDiagnostics& o, bool first) {
@@ -41,6 +43,7 @@ struct UpdateDiagnostics {
     hi(actor_grad_norm, o.actor_grad_norm);
     hi(critic_grad_norm, o.critic_grad_norm);
     hi(critic_loss_max, o.critic_loss_max);
+    hi(mu_abs_max, o.mu_abs_max);
   }
 };
 
@@ -86,6 +89,7 @@ void diagnose(UpdateDiagnostics& d, const PolicySample<T>& s, const CriticParts<
     d.target_abs_max = std::isnan(v) || v > d.target_abs_max ? v : d.target_abs_max;
   }
   std::tie(d.log_std_min, d.log_std_max) = detail::min_max(s.dist.log_std.value());
+  d.mu_abs_max = detail::abs_max(s.dist.mu.value());
   d.log_term_abs_max = detail::abs_max(c.log_term.value());
   d.critic_loss_max = static_cast<double>(critic_loss.item());
 }

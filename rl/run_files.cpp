@@ -34,7 +34,7 @@ std::string num(double v) {
 // the others its extremes.
 constexpr const char* kDiagnosticColumns =
     "q_abs_mean,q_abs_max,target_abs_max,log_std_min,log_std_max,log_term_abs_max,"
-    "actor_grad_norm,critic_grad_norm,critic_loss_max";
+    "actor_grad_norm,critic_grad_norm,critic_loss_max,mu_abs_max";
 
 }  // namespace
 
@@ -92,7 +92,7 @@ void RunFiles::write_headers(const std::string& config_json, const std::string& 
       "env_step,episodes,episode_return_mean,episode_return_last,episode_length_mean,"
       "updates,actor_loss,critic_loss," +
           coef + "," + coef + "_loss,entropy," + kDiagnosticColumns + ",steps_per_second,time_s\n");
-  diagnostics_ = true;
+  diagnostics_ = mu_column_ = true;
   std::string eval = "env_step,return_mean,return_std";
   for (int k = 0; k < eval_episodes; ++k) eval += ",return_" + std::to_string(k);
   nn::write_file_atomic(path("eval.csv"), eval + "\n");
@@ -123,6 +123,7 @@ void RunFiles::append_progress(const ProgressRow& r) {
       << cell(d.q_abs_max) << ',' << cell(d.target_abs_max) << ',' << cell(d.log_std_min) << ','
       << cell(d.log_std_max) << ',' << cell(d.log_term_abs_max) << ',' << cell(d.actor_grad_norm)
       << ',' << cell(d.critic_grad_norm) << ',' << cell(d.critic_loss_max);
+    if (mu_column_) s << ',' << cell(d.mu_abs_max);
   }
   s << ',' << num(r.steps_per_second) << ',' << num(r.time_s) << '\n';
   append("progress.csv", s.str());
@@ -205,7 +206,10 @@ void RunFiles::cut_to_checkpoint(const nn::TensorArchive& a) {
   std::ifstream in(path("progress.csv"));
   std::string header;
   std::getline(in, header);
+  // A file keeps the columns its run started with: none before cd871ea, no mu_abs_max before
+  // issue 31's last one.
   diagnostics_ = header.find(",q_abs_mean,") != std::string::npos;
+  mu_column_ = header.find(",mu_abs_max,") != std::string::npos;
 }
 
 void RunFiles::save_policy(const nn::TensorArchive& a) { a.save(path("policy.bin")); }

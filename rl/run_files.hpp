@@ -66,7 +66,8 @@ class RunFiles {
   void write_headers(const std::string& config_json, const std::string& coef, int eval_episodes);
   std::string dir_;
   int lock_fd_ = -1;
-  bool diagnostics_ = true;
+  bool diagnostics_ = true;  // progress.csv has the diagnostic columns
+  bool mu_column_ = true;    // ... and mu_abs_max among them
 };
 
 // The policy's sizes and settings, stored beside its parameters so `mdpo eval` can rebuild it.

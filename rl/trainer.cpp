@@ -240,6 +240,7 @@ void Trainer::stop_if_not_finite(const UpdateMetrics& m) const {
       {"critic loss's Q(s, a) (max |Q|)", d.q_abs_max},
       {"critic loss", m.critic_loss},
       {"critic loss's gradient norm", d.critic_grad_norm},
+      {"policy's mean (max |mu|)", d.mu_abs_max},
       {"policy's log sigma", d.log_std_max - d.log_std_min},
       {"actor loss", m.actor_loss},
       {"actor loss's gradient norm", d.actor_grad_norm},

@@ -77,10 +77,36 @@ TEST_CASE("train: progress.csv's diagnostics say how the window's updates went")
       CHECK(x("actor_grad_norm") > 0);
       CHECK(x("critic_grad_norm") > 0);
       CHECK(x("critic_loss_max") >= x("critic_loss") * (1 - 1e-6));  // the max bounds the mean
+      CHECK(x("mu_abs_max") > 0);
     }
     CHECK(rows >= 4);
     fs::remove_all(dir);
   }
+}
+
+TEST_CASE("train: progress.csv's mu_abs_max is the mean the policy acts with, under --mean-bound") {
+  const std::string dir = temp_dir("mu_bound");
+  train(small("mdpo", dir, 1200, {"--mean-bound", "0.05"}), quiet);
+  std::ifstream in(dir + "/progress.csv");
+  std::string line;
+  std::getline(in, line);
+  const std::size_t at = static_cast<std::size_t>(
+      std::count(line.begin(), line.begin() + static_cast<long>(line.find(",mu_abs_max,")), ',') +
+      1);
+  int bound = 0, rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> v;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) v.push_back(cell);
+    if (v.at(at).empty()) continue;  // before the first update
+    ++rows;
+    const float mu = static_cast<float>(std::stod(v[at]));  // the float policy's own value
+    CHECK(mu <= 0.05f);
+    bound += mu == 0.05f;
+  }
+  CHECK(rows >= 4);
+  CHECK(bound == rows);  // an untrained mean passes 0.05 somewhere in every window
+  fs::remove_all(dir);
 }
 
 TEST_CASE("train: --probe-steps writes one row per sample of those updates and changes nothing") {
