@@ -13,13 +13,21 @@ namespace mdpo::python {
 
 namespace {
 
-std::vector<double> finite_vector(py::handle h, const std::string& what) {
+// Copies a 1-D array of finite numbers into `out`, reusing its storage (every env step does
+// this); else says what is wrong with it, for the caller's message.
+const char* finite_into(py::handle h, std::vector<double>& out) {
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
-  if (!a || a.ndim() != 1) throw std::invalid_argument(what + " must be a 1-D array of numbers");
-  std::vector<double> v(a.data(), a.data() + a.shape(0));
-  for (double x : v) {
-    if (!std::isfinite(x)) throw std::invalid_argument(what + " holds NaN or infinity");
+  if (!a || a.ndim() != 1) return "must be a 1-D array of numbers";
+  out.assign(a.data(), a.data() + a.shape(0));
+  for (double x : out) {
+    if (!std::isfinite(x)) return "holds NaN or infinity";
   }
+  return nullptr;
+}
+
+std::vector<double> finite_vector(py::handle h, const std::string& what) {
+  std::vector<double> v;
+  if (const char* problem = finite_into(h, v)) throw std::invalid_argument(what + " " + problem);
   return v;
 }
 
@@ -61,13 +69,14 @@ ObjectEnv::~ObjectEnv() {
 }
 
 void ObjectEnv::set_obs(py::handle o, const char* from) {
-  std::vector<double> v = finite_vector(o, id_ + ": the observation of " + from);
-  if (static_cast<int>(v.size()) != obs_dim_) {
+  if (const char* problem = finite_into(o, obs_)) {  // the message is built only on failure
+    throw std::invalid_argument(id_ + ": the observation of " + from + " " + problem);
+  }
+  if (static_cast<int>(obs_.size()) != obs_dim_) {
     throw std::invalid_argument(id_ + ": " + from + " gave an observation of " +
-                                std::to_string(v.size()) + " values, the space has " +
+                                std::to_string(obs_.size()) + " values, the space has " +
                                 std::to_string(obs_dim_));
   }
-  obs_ = std::move(v);
 }
 
 const std::vector<double>& ObjectEnv::reset(std::optional<std::uint64_t> seed) {

@@ -59,18 +59,24 @@ std::string policy_file_of(const std::string& path) {
                                                    : (fs::path(path) / "checkpoint.bin").string();
 }
 
-}  // namespace
-
-SavedPolicy load_saved_policy(const std::string& path, bool check_env) {
-  const std::string file = policy_file_of(path);
-  const nn::TensorArchive a = nn::TensorArchive::load(file);
+// The policy an archive holds, rebuilt from its meta (checked first) and its parameters.
+SavedPolicy policy_in(const nn::TensorArchive& a) {
   PolicyConfig pc;
   SavedPolicy saved;
   read_policy_meta(a, pc, saved.env_id);
   nn::Rng unused(0);
   saved.policy = TanhGaussianPolicy<float>(pc, unused);
   nn::load_parameters(a, "", saved.policy.parameters());
+  return saved;
+}
+
+}  // namespace
+
+SavedPolicy load_saved_policy(const std::string& path, bool check_env) {
+  const std::string file = policy_file_of(path);
+  SavedPolicy saved = policy_in(nn::TensorArchive::load(file));
   if (!check_env) return saved;
+  const PolicyConfig& pc = saved.policy.config();
   auto e = env::make_env(saved.env_id);
   if (e->obs_dim() != pc.obs_dim || e->act_dim() != pc.act_dim) {
     throw nn::FormatError(file + ": the policy's sizes do not fit " + saved.env_id);
@@ -80,14 +86,9 @@ SavedPolicy load_saved_policy(const std::string& path, bool check_env) {
 
 void save_policy_file(const std::string& from, const std::string& to) {
   const nn::TensorArchive a = nn::TensorArchive::load(policy_file_of(from));
-  PolicyConfig pc;
-  std::string env_id;
-  read_policy_meta(a, pc, env_id);  // checks the meta before anything is written
-  nn::Rng unused(0);
-  TanhGaussianPolicy<float> policy(pc, unused);
-  nn::load_parameters(a, "", policy.parameters());
+  const SavedPolicy saved = policy_in(a);  // checks everything before anything is written
   nn::TensorArchive out;
-  nn::save_parameters(out, "", policy.parameters());
+  nn::save_parameters(out, "", saved.policy.parameters());
   for (const std::string& name : a.names()) {
     if (name.rfind("meta.", 0) != 0) continue;
     if (name == "meta.obs_dim" || name == "meta.act_dim") {

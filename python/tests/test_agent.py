@@ -9,19 +9,12 @@ import numpy as np
 import pytest
 
 import mdpo
+from run_csvs import csvs
 
 MDPO = os.environ.get("MDPO_BIN", os.path.join(os.path.dirname(__file__), "..", "..", "build",
                                                "rl", "mdpo"))
 SMALL = dict(learning_starts=300, hidden=[32, 32], batch_size=64, eval_freq=400, eval_episodes=2,
              log_freq=200, checkpoint_freq=400)
-
-
-def csvs(run):
-    """progress.csv without its wall-clock columns (the last two), and eval.csv."""
-    with open(os.path.join(run, "progress.csv")) as f:
-        progress = [",".join(line.rstrip("\n").split(",")[:-2]) for line in f]
-    with open(os.path.join(run, "eval.csv")) as f:
-        return progress, f.read()
 
 
 def cli_flags(settings):

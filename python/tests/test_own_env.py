@@ -9,20 +9,12 @@ import numpy as np
 import pytest
 
 import mdpo
-
-sys.path.insert(0, os.path.dirname(__file__))
-from point_mass import PointMass  # noqa: E402
+from point_mass import PointMass
+from run_csvs import csvs
 
 FAST = dict(learning_starts=500, hidden=[32, 32], batch_size=64, eval_freq=1000,
             eval_episodes=5, log_freq=250, checkpoint_freq=1000)
 HERE = os.path.dirname(os.path.abspath(__file__))
-
-
-def csvs(run):
-    with open(os.path.join(run, "progress.csv")) as f:
-        progress = [",".join(line.rstrip("\n").split(",")[:-2]) for line in f]
-    with open(os.path.join(run, "eval.csv")) as f:
-        return progress, f.read()
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
