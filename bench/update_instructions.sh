@@ -7,6 +7,9 @@
 #   cmake -S SRC -B SRC/b3 -DMDPO_NATIVE=OFF -DMDPO_ISA_VARIANTS=OFF -DMDPO_PYTHON=OFF \
 #     -DCMAKE_CXX_FLAGS=-march=x86-64-v3 -DMDPO_BUILD_TESTS=OFF -DMDPO_BUILD_BENCH=OFF
 #   bench/update_instructions.sh OLD/b3/rl/mdpo NEW/b3/rl/mdpo [CONFIG...]
+# A CONFIG without a slash is a file of examples/paper/. Both binaries must accept it: the
+# MDPO-Tsallis preset has --mean-bound 9 since issue 31's fix, which older binaries lack, so give
+# them the earlier preset (git show 9a856e7:examples/paper/mdpo_tsallis.json > /tmp/t.json).
 # About 4 minutes per binary and config (an update is some 5 s under callgrind).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,9 +20,11 @@ configs=("$@")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 ir() {  # ir BINARY CONFIG TOTAL: callgrind's total instruction count of the run
+  local config=$2
+  [[ $config == */* ]] || config=examples/paper/$config
   rm -rf "$work/run"
   valgrind --tool=callgrind --callgrind-out-file="$work/cg" "$1" train \
-    --config "examples/paper/$2" --env Hopper-v4 --seed 0 --threads 1 --learning-starts 2000 \
+    --config "$config" --env Hopper-v4 --seed 0 --threads 1 --learning-starts 2000 \
     --total-timesteps "$3" --eval-freq 100000 --log-freq 100 --checkpoint-freq 100000 \
     --run-dir "$work/run" > /dev/null 2>&1
   awk '/^(summary|totals):/ {print $2; exit}' "$work/cg"

@@ -19,6 +19,11 @@ d=$MDPO_EXPERIMENTS/mdpo-tiny-exp
 trap 'x stop "$exp" > /dev/null 2>&1 || true' EXIT  # a failed test leaves nothing running
 alive() { [[ -f $d/pgid ]] && kill -0 -- "-$(cat "$d/pgid")" 2> /dev/null; }
 
+bad=$work/bad-exp.json
+sed 's/"stage"/"same_as": ["abc"], "stage"/' "$exp" > "$bad"
+out=$(x status "$bad" 2>&1) && fail "a bad same_as was taken"
+grep -q "'same_as' must be a list of full 40-hex commits" <<< "$out" || fail "bad same_as: $out"
+
 x start "$exp" --jobs 2 > "$work/start1.log"
 for _ in $(seq 600); do ls "$d"/sweep/runs/*/checkpoint.bin > /dev/null 2>&1 && break; sleep 0.05; done
 x pause "$exp" > /dev/null
@@ -46,11 +51,12 @@ ls "$work/results/runs"/*/checkpoint.bin > /dev/null 2>&1 && fail "a checkpoint 
 [[ -f $work/results/figures/returns.png && -f $work/results/figures/results.md ]] || fail "no figures"
 
 # A new machine: the folder is gone; the committed runs come back as finished (restore takes
-# those of the experiment's commit: the one the test's binary was built at).
+# those of the experiment's commit and of the earlier pins it names in same_as: here the one
+# the test's binary was built at is an earlier pin).
 made_by=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['mdpo']['git_commit'])" \
   "$work/results/runs/sac__InvertedPendulum-v4__seed0/config.json")
 full=$(git -C "$root" rev-parse "$made_by" 2> /dev/null) || fail "the binary's commit $made_by is not in the repository"
-sed -i "s/\"commit\": \"[0-9a-f]*\"/\"commit\": \"$full\"/" "$exp"
+sed -i "s/\"commit\": \"[0-9a-f]*\"/\"commit\": \"$(printf '%040d' 7)\", \"same_as\": [\"$full\"]/" "$exp"
 rm -rf "$MDPO_EXPERIMENTS"
 x start "$exp" --jobs 2 > "$work/start3.log"
 grep -q "4 runs restored" "$work/start3.log" || fail "restore: $(cat "$work/start3.log")"

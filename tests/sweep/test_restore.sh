@@ -35,7 +35,8 @@ d=$work/second
 sweep restore "$work/two.json" --dir "$d" --from "$kept" --commit "other$commit" > "$work/r0.log"
 grep -q "seed0: made by .* not restored" "$work/r0.log" || fail "--commit: $(cat "$work/r0.log")"
 [[ ! -e $d/runs/sac__InvertedPendulum-v4__seed0 ]] || fail "--commit restored another's run"
-sweep restore "$work/two.json" --dir "$d" --from "$kept" --commit "$commit" > "$work/r1.log"
+# A list: the runs of any of its commits (an experiment's pin and the earlier pins it equals).
+sweep restore "$work/two.json" --dir "$d" --from "$kept" --commit "0123456789ab,$commit" > "$work/r1.log"
 grep -q "1 runs restored" "$work/r1.log" || fail "restore: $(cat "$work/r1.log")"
 st=$(sweep status "$work/two.json" --dir "$d")
 grep -q "^ *0  finished  *1000 " <<< "$st" || fail "status: $st"
