@@ -51,6 +51,8 @@ add_test(NAME "mdpo: bad input gets a one-line error and exit status 2"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_cli.sh $<TARGET_FILE:mdpo>)
 add_test(NAME "policies: every shipped policy (examples/policies) returns what its table records"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_policies.sh $<TARGET_FILE:mdpo>)
+add_test(NAME "policies: scripts/ship-policy adds or replaces a shipped policy and its table row"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_ship_policy.sh $<TARGET_FILE:mdpo>)
 add_test(NAME "mdpo: one writer per run folder (a second train beside a live run exits 2)"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_lock.sh $<TARGET_FILE:mdpo>)
 add_test(NAME "robustness: kills, signals, damaged and crafted files, bad input (scripts/robustness --quick)"

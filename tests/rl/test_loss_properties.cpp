@@ -265,5 +265,50 @@ TEST_CASE("MDPO critic loss: reusing the policy loss's Q1(s, a~) changes nothing
   }
 }
 
+// Issue 31's failing case in the training type: a batch whose policy means saturate, as the
+// paper sweep's MDPO-Tsallis seed 0 had at 768,030 (mu -10.54) and past it (-12.26 at 818,572,
+// then non-finite at 820,173). At q = 2 the V target's lambda l_2 grows as cosh^2 u ~ e^(2|mu|)
+// and in float turns infinite at |mu| ~ 44; with --mean-bound 9 it is the value at mu = -9 for
+// every mean beyond, and inside the bound the loss is the paper's, bit for bit.
+TEST_CASE("MDPO-Tsallis V target: a saturated mean explodes it; --mean-bound 9 bounds it") {
+  using F = float;
+  auto v_target = [](F mu, double bound) {
+    nn::Rng rng(5);
+    TanhGaussianPolicy<F> p(PolicyConfig{kObs, kAct, {4}, LogStdBound::kClamp, 0, bound}, rng);
+    nn::ParameterSet<F> ps = p.parameters();
+    ps[2].value.setZero();  // mu head weight: the mean is its bias at every state
+    ps[3].value.setConstant(mu);
+    ps[4].value.setZero();  // log_std head weight
+    ps[5].value.setConstant(std::log(F(0.92)));
+    nn::MLP<F> q1{{kObs + kAct, 8, 1}, "q1", rng}, q2{{kObs + kAct, 8, 1}, "q2", rng};
+    nn::MLP<F> v{{kObs, 8, 1}, "v", rng}, v_targ{{kObs, 8, 1}, "v_target", rng};
+    Batch<F> b;
+    b.obs = ad::random_matrix(kBatch, kObs, 1).cast<F>();
+    b.actions = ad::random_matrix(kBatch, kAct, 2, -0.9, 0.9).cast<F>();
+    b.rewards = ad::random_matrix(kBatch, 1, 3).cast<F>();
+    b.next_obs = ad::random_matrix(kBatch, kObs, 4).cast<F>();
+    b.terminated = Matrix<F>::Zero(kBatch, 1);
+    Tape<F> t;
+    PolicySample<F> s =
+        p.sample(t, t.input(b.obs), t.input(Matrix<F>::Constant(kBatch, kAct, 0.145f)));
+    MdpoCoefficients<F> k;  // the preset's lambda 0.2 and q 2
+    k.tsallis_q = k.old_term_scale = 2;
+    CriticParts<F> parts;
+    mdpo_critic_loss<F>(t, b, s, {q1, q2, v, v_targ}, k, F(0.99), &parts);
+    return Matrix<F>(parts.v_target.value());
+  };
+  const Matrix<F> at_9 = v_target(-9, 0);
+  MESSAGE("V target at mu -9: " << at_9(0) << "; unbounded at -10.54: " << v_target(-10.54f, 0)(0)
+                                << ", at -20: " << v_target(-20, 0)(0));
+  CHECK(at_9.allFinite());
+  CHECK(at_9.cwiseAbs().maxCoeff() < 1e7);  // 2 dimensions of l_2 ~ 5.4e6, times lambda 0.2
+  CHECK(v_target(-10.54f, 0).cwiseAbs().minCoeff() > 1e7);  // 1.17e8 per dimension
+  CHECK(v_target(-20, 0).cwiseAbs().minCoeff() > 1e15);
+  CHECK_FALSE(v_target(-50, 0).allFinite());  // e^100 > float's 3.4e38: the divergence
+  for (F mu : {-10.54f, -20.f, -50.f, -1e4f}) CHECK(v_target(mu, 9) == at_9);
+  CHECK(v_target(-3, 9) == v_target(-3, 0));  // inside the bound: the paper's target
+  CHECK(v_target(-3, 9) != at_9);
+}
+
 }  // namespace
 }  // namespace mdpo::rl::test

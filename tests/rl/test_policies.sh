@@ -12,7 +12,7 @@ trap 'rm -rf "$work"' EXIT
 import json, re, subprocess, sys
 mdpo, folder = sys.argv[1], sys.argv[2]
 policies = json.load(open(f"{folder}/policies.json"))["policies"]
-assert len(policies) >= 4, "fewer shipped policies than the table had"
+assert len(policies) >= 8, "fewer shipped policies than the table had"
 for p in policies:
     c = p["check"]
     out = subprocess.run([mdpo, "eval", f"{folder}/{p['file']}", "--episodes", str(c["episodes"]),
