@@ -117,6 +117,9 @@ add_test(NAME "sweep: aggregate's final return and wall time count the runs that
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_aggregate)
 add_test(NAME "scripts/plot-run: a run's learning curve; a folder without one gets one line"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_plot_run.sh)
+add_test(NAME "sweep: the benchmark's task x algorithm table beside the published SACs (table.py)"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_benchmark_table.sh
+          ${CMAKE_CURRENT_BINARY_DIR}/benchmark_table)
 add_test(NAME "sweep: the bf16 learning check's table (examples/results/bf16/summary.py)"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_bf16_summary.sh
           ${CMAKE_CURRENT_BINARY_DIR}/bf16_summary)
