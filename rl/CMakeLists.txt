@@ -1,6 +1,7 @@
 mdpo_add_library(rl rl
   policy.cpp
   losses.cpp
+  expected_l2.cpp
   replay_buffer.cpp
   sac.cpp
   mdpo.cpp

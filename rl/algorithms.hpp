@@ -14,8 +14,9 @@ struct AgentConfig {
   Index obs_dim = 0, act_dim = 0;
   std::vector<Index> hidden = {256, 256};
   LogStdBound log_std_bound = LogStdBound::kClamp;
-  double squash_eps = 0;  // log pi's squash term (PolicyConfig)
-  double mean_bound = 0;  // the pre-squash mean's clamp (PolicyConfig); 0: none
+  double squash_eps = 0;   // log pi's squash term (PolicyConfig)
+  double mean_bound = 0;   // the pre-squash mean's clamp (PolicyConfig); 0: none
+  double log_std_max = 2;  // the top of log sigma's range (PolicyConfig)
   double gamma = 0.99, tau = 0.005;
   double policy_lr = 3e-4, q_lr = 3e-4, coef_lr = 3e-4;
   bool auto_coef = true;   // learn alpha / lambda
@@ -28,6 +29,7 @@ struct AgentConfig {
   int old_policy_interval = 1000;  // m: gradient steps between refreshes of pi_k
   double policy_reg = 1e-3;
   LogType log_type = LogType::kQLog;  // l_q's floor (plain log in the released preset)
+  TsallisEstimator tsallis_estimator = TsallisEstimator::kSample;
 };
 
 std::unique_ptr<Agent> make_sac(const AgentConfig& config, std::uint64_t seed);

@@ -55,6 +55,8 @@ constexpr Named<bool> kBools[] = {{true, "true"}, {false, "false"}};
 constexpr Named<CoefLossForm> kCoefLosses[] = {{CoefLossForm::kLog, "log"},
                                                {CoefLossForm::kDirect, "direct"}};
 constexpr Named<LogType> kLogTypes[] = {{LogType::kQLog, "q-log"}, {LogType::kLog, "log"}};
+constexpr Named<TsallisEstimator> kEstimators[] = {{TsallisEstimator::kSample, "sample"},
+                                                   {TsallisEstimator::kExact, "exact"}};
 constexpr Named<bool> kExplorations[] = {{false, "stochastic"}, {true, "deterministic"}};
 
 template <class E, std::size_t N>
@@ -165,6 +167,10 @@ const std::vector<Flag>& flags() {
                 "dimension's density floored at 1e-6, at every q) or log (plain, no floor: q = 1 "
                 "only; the released MDPO-Auto code's, set by its preset)",
                 kLogTypes),
+      MDPO_ENUM(tsallis_estimator, "tsallis-estimator",
+                "MDPO-Tsallis at q = 2: its l_2 terms at the policy's one sample (sample: the "
+                "paper's and its code's) or their expectations in closed form (exact)",
+                kEstimators),
       MDPO_NUM(policy_reg, "policy-reg",
                "MDPO's weight of the regularizer mean(mu^2) + mean(log_std^2) in the policy loss "
                "(the released code's 1e-3; 0: none)"),
@@ -253,8 +259,10 @@ const std::vector<Flag>& flags() {
       {"hidden", "hidden layer sizes of every network, comma-separated",
        [](TrainConfig& c, const std::string& v) { c.hidden = parse_hidden(v); },
        [](const TrainConfig& c) { return hidden_text(c.hidden); }, false, true, true},
-      MDPO_ENUM(log_std_bound, "log-std-bound", "clamp ([-20, 2], SB3) or tanh ([-5, 2], CleanRL)",
+      MDPO_ENUM(log_std_bound, "log-std-bound",
+                "clamp ([-20, M], SB3) or tanh ([-5, M], CleanRL), M = --log-std-max",
                 kLogStdBounds),
+      MDPO_NUM(log_std_max, "log-std-max", "the top of log sigma's range (SB3's and CleanRL's 2)"),
       MDPO_NUM(mean_bound, "mean-bound",
                "clamp the policy's pre-squash mean to [-B, B] (rlkit's and CQL's 9, where tanh "
                "is +-1 in float32); 0: not clamped (SB3, the released MDPO code)"),

@@ -151,6 +151,11 @@ void finalize(TrainConfig& c) {
   require(c.policy_reg >= 0, "--policy-reg: must not be negative");
   require(c.squash_eps >= 0 && c.squash_eps < 1, "--squash-eps: must be in [0, 1)");
   require(c.mean_bound >= 0 && c.mean_bound <= 100, "--mean-bound: must be in [0, 100]");
+  require(c.log_std_max > -5 && c.log_std_max <= 2, "--log-std-max: must be in (-5, 2]");
+  require(c.tsallis_estimator == TsallisEstimator::kSample ||
+              (c.bregman == Bregman::kTsallis && c.tsallis_q == 2 && c.squash_eps == 0),
+          "--tsallis-estimator exact: needs --bregman tsallis --tsallis-q 2 and --squash-eps 0 "
+          "(MDPO's l_2 is linear in the density only there)");
   if (!sac) {
     if (!c.lambda_) c.lambda_ = default_lambda(c.algo);
     require(c.lambda_->learned == (c.algo == Algo::kMdpoAuto),
@@ -188,6 +193,7 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   a.log_std_bound = c.log_std_bound;
   a.squash_eps = c.squash_eps;
   a.mean_bound = c.mean_bound;
+  a.log_std_max = c.log_std_max;
   a.gamma = c.gamma;
   a.tau = c.tau;
   a.policy_lr = c.policy_lr;
@@ -199,6 +205,7 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   a.bregman_step = c.bregman_step;
   a.policy_reg = c.policy_reg;
   a.log_type = c.log_type;
+  a.tsallis_estimator = c.tsallis_estimator;
   a.tsallis_q = q_log_q(c);
   a.old_term_scale = old_term_scale(c);
   a.old_policy_interval = static_cast<int>(c.old_policy_interval);

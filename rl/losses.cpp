@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "rl/expected_l2.hpp"
+
 namespace mdpo::rl {
 
 using ad::stop_gradient;
@@ -32,6 +34,18 @@ Var<T> half_mse(Var<T> x, Var<T> target) {
 template <class T>
 Var<T> min_pair(Var<T> q) {
   return ad::minimum(ad::slice_cols(q, 0, 1), ad::slice_cols(q, 1, 1));
+}
+
+// Whether the l_q terms are l_2's closed-form expectations, which hold at q = 2 with the exact
+// squash term only (the q-log of the released code, without its floor).
+template <class T>
+bool exact_l2(const MdpoCoefficients<T>& k, const PolicyDist<T>& pi) {
+  if (k.estimator == TsallisEstimator::kSample) return false;
+  if (k.tsallis_q != T(2) || k.log_type != LogType::kQLog || pi.squash_eps != T(0)) {
+    throw std::invalid_argument(
+        "the exact l_2 estimator needs tsallis_q 2, the q-log and the exact squash term");
+  }
+  return true;
 }
 
 }  // namespace
@@ -110,9 +124,14 @@ template <class T>
 Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& s, const PolicyDist<T>& old,
                         nn::MLP<T>& q1, const MdpoCoefficients<T>& k, Var<T>* q1_at_sample) {
   const T c = k.bregman_step;
-  Var<T> lq = q_log(s.log_prob_dims, k.tsallis_q, k.log_type);  // l_q(a~|s; theta)
-  Var<T> lq_old =
-      q_log(squashed_log_prob_dims(s.u, old), k.tsallis_q, k.log_type);  // l_q(a~|s; theta_k)
+  Var<T> lq, lq_old;  // l_q(a~|s; theta), l_q(a~|s; theta_k)
+  if (exact_l2(k, s.dist)) {
+    lq = expected_l2(s.dist);  // E_a~[l_2(a~|s; theta)], the same term's expectation
+    lq_old = expected_l2_cross(s.dist, old);
+  } else {
+    lq = q_log(s.log_prob_dims, k.tsallis_q, k.log_type);
+    lq_old = q_log(squashed_log_prob_dims(s.u, old), k.tsallis_q, k.log_type);
+  }
   Var<T> q = q_value(t, q1, obs, s.action, Grad::kFrozen);
   if (q1_at_sample) *q1_at_sample = q;
   // MDPO off-policy soft policy loss:
@@ -145,7 +164,8 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
       c.q1_at_sample.id() >= 0 && !c.v_target_q1
           ? ad::minimum(stop_gradient(c.q1_at_sample), q_value(t, tq2, obs, a, Grad::kFrozen))
           : min_pair(q_values(t, tq1, tq2, obs, a, Grad::kFrozen));
-  Var<T> lq = stop_gradient(q_log(s.log_prob_dims, k.tsallis_q, k.log_type));
+  Var<T> lq = stop_gradient(exact_l2(k, s.dist) ? expected_l2(s.dist)
+                                                : q_log(s.log_prob_dims, k.tsallis_q, k.log_type));
   Var<T> y_v = min_q - k.lambda_ * lq;
   Var<T> q = q_values(t, c.q1, c.q2, obs, act), v = ad::slice_cols(v_pair, 0, 1);
   if (parts) *parts = {q, y_q, v, y_v, lq};

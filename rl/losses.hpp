@@ -83,6 +83,12 @@ enum class LogType {
   kLog,   // the plain log-density, no floor: q = 1 only (MDPO-Auto's code, log_type = "log")
 };
 
+// How MDPO-Tsallis at q = 2 estimates its l_2 terms (the policy loss's two, the V target's):
+enum class TsallisEstimator {
+  kSample,  // at the policy's one draw a~, as the paper and the released code do (default)
+  kExact,   // their expectations over a~ in closed form, rl/expected_l2.hpp (q = 2 only)
+};
+
 // The q-logarithm of the density, per action dimension, summed: B x 1.
 //   kQLog, q = 1:  sum_i max(l_i, log 1e-6)
 //   kQLog, q != 1: sum_i (exp((q - 1) max(l_i, log 1e-6)) - 1) / (q - 1)
@@ -99,6 +105,7 @@ struct MdpoCoefficients {
   T old_term_scale = T(1);  // the factor q on the old-policy term (= tsallis_q, except presets)
   T policy_reg = T(1e-3);   // weight of mean(mu^2) and of mean(log_std^2)
   LogType log_type = LogType::kQLog;
+  TsallisEstimator estimator = TsallisEstimator::kSample;
 };
 
 // J_pi = mean[c l_q(a~|s; theta) + q (lambda - c) l_q(a~|s; theta_k) - Q1(s, a~)]

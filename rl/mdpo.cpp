@@ -22,7 +22,7 @@ class Mdpo final : public Agent {
       : c_(c),
         init_(nn::Rng::stream(seed, "init")),
         policy_(PolicyConfig{c.obs_dim, c.act_dim, c.hidden, c.log_std_bound, c.squash_eps,
-                             c.mean_bound},
+                             c.mean_bound, c.log_std_max},
                 init_),
         old_policy_(policy_),
         q1_(sizes(c.obs_dim + c.act_dim), "q1", init_),
@@ -40,6 +40,7 @@ class Mdpo final : public Agent {
     k_.old_term_scale = static_cast<float>(c.old_term_scale);
     k_.policy_reg = static_cast<float>(c.policy_reg);
     k_.log_type = c.log_type;
+    k_.estimator = c.tsallis_estimator;
   }
 
   const char* coef_name() const override { return "lambda"; }

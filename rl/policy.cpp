@@ -5,8 +5,8 @@
 namespace mdpo::rl {
 
 namespace {
-constexpr double kLogStdMin = -20, kLogStdMax = 2;         // SB3 LOG_STD_MIN / LOG_STD_MAX
-constexpr double kTanhLogStdMin = -5, kTanhLogStdMax = 2;  // CleanRL
+constexpr double kLogStdMin = -20;     // SB3 LOG_STD_MIN (its LOG_STD_MAX 2: log_std_max's default)
+constexpr double kTanhLogStdMin = -5;  // CleanRL's (and 2 above)
 }  // namespace
 
 template <class T>
@@ -21,6 +21,9 @@ TanhGaussianPolicy<T>::TanhGaussianPolicy(const PolicyConfig& config, nn::Rng& r
     throw std::invalid_argument(name + ": squash_eps must be in [0, 1)");
   }
   if (!(config.mean_bound >= 0)) throw std::invalid_argument(name + ": mean_bound must be >= 0");
+  if (!(config.log_std_max > kTanhLogStdMin && config.log_std_max <= 2)) {
+    throw std::invalid_argument(name + ": log_std_max must be in (-5, 2]");
+  }
   std::vector<Index> sizes = {config.obs_dim};
   sizes.insert(sizes.end(), config.hidden.begin(), config.hidden.end());
   trunk_ = nn::MLP<T>(sizes, name + ".trunk", rng, /*relu_last=*/true);
@@ -48,9 +51,9 @@ Var<T> TanhGaussianPolicy<T>::bound_mean(Var<T> raw) const {
 template <class T>
 Var<T> TanhGaussianPolicy<T>::bound_log_std(Var<T> raw) const {
   if (config_.log_std_bound == LogStdBound::kClamp) {
-    return ad::clamp(raw, T(kLogStdMin), T(kLogStdMax));
+    return ad::clamp(raw, T(kLogStdMin), T(config_.log_std_max));
   }
-  const T half_range = T(0.5 * (kTanhLogStdMax - kTanhLogStdMin));
+  const T half_range = T(0.5 * (config_.log_std_max - kTanhLogStdMin));
   return (ad::tanh(raw) + T(1)) * half_range + T(kTanhLogStdMin);
 }
 

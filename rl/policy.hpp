@@ -37,6 +37,10 @@ struct PolicyConfig {
   // MEAN_MIN/MEAN_MAX = -+9: tanh(9) is the last value float32 tells from 1, so the action
   // cannot change beyond it, while MDPO-Tsallis's l_2 still grows as cosh(2 mu); issue 31).
   double mean_bound = 0;
+  // The upper end of log sigma's range ([-20, it] clamped, or [-5, it] tanh-squashed): SB3's 2
+  // by default. MDPO-Tsallis's expected l_2 grows as e^(sigma^2) (rl/expected_l2.hpp): at
+  // sigma = e^2 it is ~1e22, at sigma = 1 below 1 (issue 31).
+  double log_std_max = 2;
 };
 
 // The Gaussian before the squash, per state: both B x A; squash_eps is its policy's.

@@ -223,6 +223,7 @@ void put_policy_meta(nn::TensorArchive& a, const TrainConfig& c, Index obs_dim, 
   a.put_int("meta.act_dim", act_dim);
   // Only where set, so that a run without it writes the files it always wrote.
   if (c.mean_bound > 0) a.put_string("meta.mean_bound", num(c.mean_bound));
+  if (c.log_std_max != 2) a.put_string("meta.log_std_max", num(c.log_std_max));
 }
 
 void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string& env_id) {
@@ -253,6 +254,14 @@ void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string&
     pc.mean_bound = std::strtod(b.c_str(), &end);
     if (b.empty() || *end != '\0' || !(pc.mean_bound > 0 && pc.mean_bound <= 100)) {
       throw nn::FormatError("policy: bad meta.mean_bound '" + b + "'");
+    }
+  }
+  if (a.contains("meta.log_std_max")) {  // --log-std-max: the trained policy's own range
+    const std::string b = a.get_string("meta.log_std_max");
+    char* end = nullptr;
+    pc.log_std_max = std::strtod(b.c_str(), &end);
+    if (b.empty() || *end != '\0' || !(pc.log_std_max > -5 && pc.log_std_max <= 2)) {
+      throw nn::FormatError("policy: bad meta.log_std_max '" + b + "'");
     }
   }
 }

@@ -170,6 +170,36 @@ TEST_CASE("config: --squash-eps reaches the policy of every algorithm") {
   CHECK(old.squash_eps == 0);
 }
 
+TEST_CASE("config: --log-std-max and --tsallis-estimator reach the agent; bad ones are refused") {
+  CHECK(agent_config(parse({"--log-std-max", "0"}), 17, 6).log_std_max == 0);
+  CHECK(agent_config(parse({}), 17, 6).log_std_max == 2);
+  CHECK(error_of({"--log-std-max", "3"}) == "--log-std-max: must be in (-5, 2]");
+  CHECK(error_of({"--log-std-max", "-5"}) == "--log-std-max: must be in (-5, 2]");
+  const std::vector<std::string> tsallis = {"--algo", "mdpo", "--bregman", "tsallis"};
+  auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), tsallis.begin(), tsallis.end());
+    return more;
+  };
+  CHECK(agent_config(parse(with({"--tsallis-estimator", "exact"})), 17, 6).tsallis_estimator ==
+        TsallisEstimator::kExact);
+  CHECK(agent_config(parse(with({})), 17, 6).tsallis_estimator == TsallisEstimator::kSample);
+  const std::string need =
+      "--tsallis-estimator exact: needs --bregman tsallis --tsallis-q 2 and "
+      "--squash-eps 0 (MDPO's l_2 is linear in the density only there)";
+  CHECK(error_of(with({"--tsallis-estimator", "exact", "--tsallis-q", "1.5"})) == need);
+  CHECK(error_of(with({"--tsallis-estimator", "exact", "--squash-eps", "1e-6"})) == need);
+  CHECK(error_of({"--algo", "mdpo", "--tsallis-estimator", "exact"}) == need);
+  TrainConfig back, old;  // config.json keeps both; an older run's has neither
+  apply_config_json(
+      config_json(parse(with({"--tsallis-estimator", "exact", "--log-std-max", "0"}))), "run",
+      back);
+  CHECK(back.tsallis_estimator == TsallisEstimator::kExact);
+  CHECK(back.log_std_max == 0);
+  apply_config_json(R"({"settings": {"algo": "mdpo"}})", "old run", old);
+  CHECK(old.tsallis_estimator == TsallisEstimator::kSample);
+  CHECK(old.log_std_max == 2);
+}
+
 TEST_CASE("config: every bad flag or value is one clear line") {
   CHECK(error_of({"--gama", "0.9"}) == "unknown flag --gama (see mdpo train --help)");
   CHECK(error_of({"--gamma", "abc"}) == "--gamma: expected a finite number, got 'abc'");

@@ -46,8 +46,9 @@ TEST_CASE("policy: gradients of log pi and of the action in every actor paramete
 }
 
 // A policy whose heads output exactly the given mu and raw log_std for any state.
-Policy constant_policy(double mu, double raw_log_std, LogStdBound bound, nn::Rng& rng) {
-  Policy p(PolicyConfig{kObs, kAct, {4}, bound}, rng);
+Policy constant_policy(double mu, double raw_log_std, LogStdBound bound, nn::Rng& rng,
+                       double log_std_max = 2) {
+  Policy p(PolicyConfig{kObs, kAct, {4}, bound, 0, 0, log_std_max}, rng);
   nn::ParameterSet<double> ps = p.parameters();
   ps[2].value.setZero();  // mu head weight
   ps[3].value.setConstant(mu);
@@ -132,6 +133,24 @@ TEST_CASE("policy: log_std bounds, clamp [-20, 2] or tanh-squashed into [-5, 2]"
       constant_policy(0, 100, LogStdBound::kTanh, rng).dist(t, obs).log_std.value().isConstant(2));
   CHECK(
       constant_policy(0, 0, LogStdBound::kTanh, rng).dist(t, obs).log_std.value().isConstant(-1.5));
+}
+
+TEST_CASE("policy: --log-std-max moves the top of both bounds, [-20, M] and [-5, M]") {
+  nn::Rng rng(2);
+  Tape<double> t;
+  V obs = t.input(ad::random_matrix(kBatch, kObs, 4));
+  auto log_std = [&](double raw, LogStdBound b, double top) {
+    return constant_policy(0, raw, b, rng, top).dist(t, obs).log_std.value();
+  };
+  CHECK(log_std(100, LogStdBound::kClamp, 0).isConstant(0));
+  CHECK(log_std(-0.5, LogStdBound::kClamp, 0).isConstant(-0.5));  // inside: unchanged
+  CHECK(log_std(-100, LogStdBound::kClamp, 0).isConstant(-20));
+  CHECK(log_std(100, LogStdBound::kTanh, 0).isConstant(0));
+  CHECK(log_std(-100, LogStdBound::kTanh, 0).isConstant(-5));
+  CHECK(log_std(0, LogStdBound::kTanh, 0).isConstant(-2.5));  // the middle of [-5, 0]
+  CHECK(log_std(100, LogStdBound::kClamp, 2).isConstant(2));  // the default, SB3's
+  CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kClamp, rng, 2.5), std::invalid_argument);
+  CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kTanh, rng, -5), std::invalid_argument);
 }
 
 TEST_CASE("policy: action scaling round-trips for +-1, +-0.4 and [-3, 3] bounds") {

@@ -1,4 +1,4 @@
-// Policy files: what a run's policy.bin says about its policy (meta.mean_bound), and
+// Policy files: what a run's policy.bin says about its policy (meta.mean_bound, log_std_max), and
 // save_policy_file, the policy alone out of a run (the Python module's agent.save).
 #include <doctest/doctest.h>
 
@@ -14,11 +14,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST_CASE("policy file: a --mean-bound run's policy.bin carries its bound, and only then") {
+TEST_CASE("policy file: a --mean-bound or --log-std-max run's policy.bin carries it, only then") {
   const std::string bound = temp_dir("pf_bound"), plain = temp_dir("pf_plain");
-  train(small("sac", bound, 400, {"--mean-bound", "9"}), quiet);
+  train(small("sac", bound, 400, {"--mean-bound", "9", "--log-std-max", "0"}), quiet);
   train(small("sac", plain, 400), quiet);
   CHECK(load_saved_policy(bound).policy.config().mean_bound == 9);
+  CHECK(load_saved_policy(bound).policy.config().log_std_max == 0);
+  CHECK(load_saved_policy(plain).policy.config().log_std_max == 2);
+  CHECK_FALSE(nn::TensorArchive::load(plain + "/policy.bin").contains("meta.log_std_max"));
   CHECK(load_saved_policy(bound + "/checkpoint.bin").policy.config().mean_bound == 9);
   CHECK(load_saved_policy(plain).policy.config().mean_bound == 0);
   CHECK_FALSE(nn::TensorArchive::load(plain + "/policy.bin").contains("meta.mean_bound"));
