@@ -241,6 +241,17 @@ class PyPolicy {
     low_ = env_->action_low(), high_ = env_->action_high();
   }
   const std::string& env_id() const { return saved_.env_id; }
+  // How the heads' outputs are bounded, for a model that reimplements the policy (PyTorch).
+  py::dict bounds() const {
+    const mdpo::rl::PolicyConfig& c = saved_.policy.config();
+    py::dict d;
+    const bool tanh = c.log_std_bound == mdpo::rl::LogStdBound::kTanh;
+    d["log_std"] = tanh ? "tanh" : "clamp";
+    d["log_std_min"] = tanh ? -5.0 : -20.0;
+    d["log_std_max"] = c.log_std_max;
+    d["mean_bound"] = c.mean_bound;  // 0: none
+    return d;
+  }
 
   // `mdpo eval`: deterministic episodes from `seed`; with files (.mp4, .gif), recorded there.
   std::vector<double> evaluate(int episodes, std::uint64_t seed,
@@ -333,6 +344,7 @@ PYBIND11_MODULE(_mdpo, m) {
                     std::optional<std::vector<double>>>(),
            py::arg("path"), py::arg("low") = py::none(), py::arg("high") = py::none())
       .def_property_readonly("env_id", &PyPolicy::env_id)
+      .def_property_readonly("bounds", &PyPolicy::bounds)
       .def("parameters", &PyPolicy::parameters)
       .def("evaluate", &PyPolicy::evaluate, py::arg("episodes") = 10, py::arg("seed") = 12345,
            py::arg("files") = std::vector<std::string>{}, py::arg("width") = 480,

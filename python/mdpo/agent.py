@@ -129,6 +129,13 @@ class Agent:
             raise RuntimeError("policy_state_dict: nothing learned or loaded yet")
         return _state_dict(self._loaded())
 
+    def policy_bounds(self):
+        """How the policy bounds its heads: {"log_std": "clamp" or "tanh", "log_std_min",
+        "log_std_max", "mean_bound" (0: none)}, for a model built from policy_state_dict."""
+        if self.run_dir is None:
+            raise RuntimeError("policy_bounds: nothing learned or loaded yet")
+        return self._loaded().bounds
+
     def save(self, path):
         """The trained policy alone, as a policy file (what `mdpo eval` and mdpo.load read),
         written atomically; from the run's policy.bin, or its checkpoint if it was stopped."""
@@ -146,8 +153,10 @@ def _state_dict(policy):
     """The policy's parameters with PyTorch's names and shapes, for this torch model:
         trunk = nn.Sequential(nn.Linear(obs, h1), nn.ReLU(), nn.Linear(h1, h2), nn.ReLU(), ...)
         mu = nn.Linear(h_last, act); log_std = nn.Linear(h_last, act)
-    action = low + (tanh(mu(trunk(obs))) + 1) / 2 * (high - low); log sigma is clamped to
-    [-20, 2] (or tanh-squashed into [-5, 2] with --log-std-bound tanh). Weights (out, in)."""
+    action = low + (tanh(mu(trunk(obs))) + 1) / 2 * (high - low), with mu clamped to
+    [-mean_bound, mean_bound] if mean_bound > 0; log sigma is clamped to [-20, log_std_max] (or
+    tanh-squashed into [-5, log_std_max] with --log-std-bound tanh): policy_bounds() gives them.
+    Weights (out, in)."""
     out = {}
     for name, value in policy.parameters().items():
         parts = name.split(".")[1:]  # without the network's own name (actor)
@@ -187,6 +196,9 @@ class LoadedPolicy:
 
     def policy_state_dict(self):
         return _state_dict(self._policy)
+
+    def policy_bounds(self):
+        return self._policy.bounds
 
     def evaluate(self, episodes=10, seed=12345, video=None, width=480, height=480):
         """`mdpo eval`: the returns of deterministic episodes; with `video` (an .mp4 or .gif

@@ -30,3 +30,25 @@ def test_the_state_dict_in_torch_takes_mdpos_deterministic_actions(tmp_path, env
         a = low + (a + 1) / 2 * (high - low)
     want = agent.predict(obs)
     assert np.max(np.abs(a.numpy() - want)) < 1e-6 * float(np.max(high.numpy()))
+
+
+def test_a_bounded_policy_in_torch_clamps_as_its_bounds_say(tmp_path):
+    """--mean-bound and --log-std-max (the MDPO-Tsallis preset's) reach policy_bounds, and the
+    torch model that clamps mu there takes mdpo's deterministic actions."""
+    agent = mdpo.Agent("sac", env="InvertedPendulum-v4", seed=2, mean_bound=0.05, log_std_max=0,
+                       **SMALL).learn(1000, run_dir=str(tmp_path / "r"))
+    b = agent.policy_bounds()
+    assert b == {"log_std": "clamp", "log_std_min": -20.0, "log_std_max": 0.0, "mean_bound": 0.05}
+    assert mdpo.load(str(tmp_path / "r")).policy_bounds() == b
+    sd = agent.policy_state_dict()
+    nn = torch.nn
+    trunk = nn.Sequential(nn.Linear(4, 32), nn.ReLU(), nn.Linear(32, 24), nn.ReLU())
+    mu, log_std = nn.Linear(24, 1), nn.Linear(24, 1)
+    nn.ModuleDict({"trunk": trunk, "mu": mu, "log_std": log_std}).load_state_dict(
+        {k: torch.from_numpy(v) for k, v in sd.items()})
+    obs = np.random.default_rng(1).normal(0, 2, (1000, 4))
+    with torch.no_grad():
+        m = mu(trunk(torch.from_numpy(obs).float()))
+        a = 3 * torch.tanh(torch.clamp(m, -b["mean_bound"], b["mean_bound"])).double()
+    assert float(torch.max(torch.abs(m))) > 0.05  # the clamp is active somewhere
+    assert np.max(np.abs(a.numpy() - agent.predict(obs))) < 3e-6
