@@ -170,7 +170,7 @@ TEST_CASE("config: --squash-eps reaches the policy of every algorithm") {
   CHECK(old.squash_eps == 0);
 }
 
-TEST_CASE("config: --log-std-max and --tsallis-estimator reach the agent; bad ones are refused") {
+TEST_CASE("config: --log-std-max and --tsallis-estimator reach the agent, bad ones are refused") {
   CHECK(agent_config(parse({"--log-std-max", "0"}), 17, 6).log_std_max == 0);
   CHECK(agent_config(parse({}), 17, 6).log_std_max == 2);
   CHECK(error_of({"--log-std-max", "3"}) == "--log-std-max: must be in (-5, 2]");

@@ -270,7 +270,7 @@ TEST_CASE("MDPO critic loss: reusing the policy loss's Q1(s, a~) changes nothing
 // then non-finite at 820,173). At q = 2 the V target's lambda l_2 grows as cosh^2 u ~ e^(2|mu|)
 // and in float turns infinite at |mu| ~ 44; with --mean-bound 9 it is the value at mu = -9 for
 // every mean beyond, and inside the bound the loss is the paper's, bit for bit.
-TEST_CASE("MDPO-Tsallis V target: a saturated mean explodes it; --mean-bound 9 bounds it") {
+TEST_CASE("MDPO-Tsallis V target: a saturated mean explodes it, --mean-bound 9 bounds it") {
   using F = float;
   auto v_target = [](F mu, double bound) {
     nn::Rng rng(5);
