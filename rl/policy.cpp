@@ -4,11 +4,6 @@
 
 namespace mdpo::rl {
 
-namespace {
-constexpr double kLogStdMin = -20;     // SB3 LOG_STD_MIN (its LOG_STD_MAX 2: log_std_max's default)
-constexpr double kTanhLogStdMin = -5;  // CleanRL's (and 2 above)
-}  // namespace
-
 template <class T>
 TanhGaussianPolicy<T>::TanhGaussianPolicy(const PolicyConfig& config, nn::Rng& rng,
                                           const std::string& name)
@@ -51,7 +46,7 @@ Var<T> TanhGaussianPolicy<T>::bound_mean(Var<T> raw) const {
 template <class T>
 Var<T> TanhGaussianPolicy<T>::bound_log_std(Var<T> raw) const {
   if (config_.log_std_bound == LogStdBound::kClamp) {
-    return ad::clamp(raw, T(kLogStdMin), T(config_.log_std_max));
+    return ad::clamp(raw, T(kClampLogStdMin), T(config_.log_std_max));
   }
   const T half_range = T(0.5 * (config_.log_std_max - kTanhLogStdMin));
   return (ad::tanh(raw) + T(1)) * half_range + T(kTanhLogStdMin);

@@ -24,6 +24,10 @@ enum class LogStdBound {
   kTanh,   // -5 + 3.5 (tanh(x) + 1), a smooth squash into [-5, 2] (CleanRL)
 };
 
+// The bottom of log sigma's range: SB3's LOG_STD_MIN when clamped, CleanRL's when
+// tanh-squashed; the top is PolicyConfig::log_std_max (both libraries' 2 by default).
+inline constexpr double kClampLogStdMin = -20, kTanhLogStdMin = -5;
+
 struct PolicyConfig {
   Index obs_dim = 0;
   Index act_dim = 0;

@@ -226,6 +226,21 @@ void put_policy_meta(nn::TensorArchive& a, const TrainConfig& c, Index obs_dim, 
   if (c.log_std_max != 2) a.put_string("meta.log_std_max", num(c.log_std_max));
 }
 
+namespace {
+// A number in (lo, hi] from meta entry `key` into `out`, if the archive has it.
+void optional_meta_number(const nn::TensorArchive& a, const std::string& key, double lo, double hi,
+                          double& out) {
+  if (!a.contains(key)) return;
+  const std::string b = a.get_string(key);
+  char* end = nullptr;
+  const double v = std::strtod(b.c_str(), &end);
+  if (b.empty() || *end != '\0' || !(v > lo && v <= hi)) {
+    throw nn::FormatError("policy: bad " + key + " '" + b + "'");
+  }
+  out = v;
+}
+}  // namespace
+
 void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string& env_id) {
   env_id = a.get_string("meta.env");
   const std::string algo = a.get_string("meta.algo");
@@ -248,22 +263,9 @@ void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string&
   } catch (const UsageError& e) {
     throw nn::FormatError(std::string("policy: bad network settings in meta: ") + e.what());
   }
-  if (a.contains("meta.mean_bound")) {  // --mean-bound: the trained policy's own clamp
-    const std::string b = a.get_string("meta.mean_bound");
-    char* end = nullptr;
-    pc.mean_bound = std::strtod(b.c_str(), &end);
-    if (b.empty() || *end != '\0' || !(pc.mean_bound > 0 && pc.mean_bound <= 100)) {
-      throw nn::FormatError("policy: bad meta.mean_bound '" + b + "'");
-    }
-  }
-  if (a.contains("meta.log_std_max")) {  // --log-std-max: the trained policy's own range
-    const std::string b = a.get_string("meta.log_std_max");
-    char* end = nullptr;
-    pc.log_std_max = std::strtod(b.c_str(), &end);
-    if (b.empty() || *end != '\0' || !(pc.log_std_max > -5 && pc.log_std_max <= 2)) {
-      throw nn::FormatError("policy: bad meta.log_std_max '" + b + "'");
-    }
-  }
+  // The trained policy's own bounds, written only where set (--mean-bound, --log-std-max).
+  optional_meta_number(a, "meta.mean_bound", 0, 100, pc.mean_bound);
+  optional_meta_number(a, "meta.log_std_max", kTanhLogStdMin, 2, pc.log_std_max);
 }
 
 void check_policy_meta(const nn::TensorArchive& a, const TrainConfig& c, Index obs_dim,

@@ -232,7 +232,8 @@ def restore(d, src, commit):
             if ours is not None and ours != str(settings.get(key)):
                 fail(f"{from_dir}: {key} {settings.get(key)}, but this sweep's run has {ours}")
         # A build of a checkout names its commit by 12 hex digits, a pinned one by 40.
-        if commit and not any(len(made_by) >= 7 and (c.startswith(made_by) or made_by.startswith(c))
+        if commit and not any(len(made_by) >= 7 and (c.startswith(made_by) or
+                                                     made_by.startswith(c))
                               for c in commit.split(",")):
             print(f"sweep: {name}: made by {made_by}, not {commit}: not restored")
             continue

@@ -60,11 +60,12 @@ def load(folders):
 
 
 def cell(per_run, budget):
-    at = [dict(r)[budget] for r in per_run if budget in dict(r)]
-    if not at:
+    reached = [r for r in per_run if budget in dict(r)]
+    if not reached:
         return "–"
-    last10 = [sum(v for _, v in [x for x in r if x[0] <= budget][-10:]) /
-              len([x for x in r if x[0] <= budget][-10:]) for r in per_run if budget in dict(r)]
+    at = [dict(r)[budget] for r in reached]
+    tails = [[v for s, v in r if s <= budget][-10:] for r in reached]
+    last10 = [sum(t) / len(t) for t in tails]
     m, ci = stats.mean_ci(at)
     spread = f" ± {ci:.0f}" if len(at) > 1 else ""
     return f"{m:.0f}{spread} (n = {len(at)}) · {sum(last10) / len(last10):.0f}"
