@@ -2,7 +2,9 @@
 # examples/results/benchmark/table.py on made-up runs: per budget the mean ± 1.96·std/√n over the
 # runs that reached it with n, and the mean of each run's last 10 evaluations up to it; a run that
 # stopped early counts only where it got to; the anchors of that budget beside, a 100k task's at
-# 300k said so; paper_1m's MDPO-Tsallis marked †; a missing folder is a one-line error.
+# 300k said so; paper_1m's MDPO-Tsallis marked †; the claims task by task (an untested pair with
+# one run a side, Welch and the exact permutation p, "above" only at p < 0.05) and counted; the
+# cost per task from cpu.csv; a missing folder or a broken cpu.csv is a one-line error.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/common.sh" "" "$1"  # no binary: only scripts run here
@@ -23,15 +25,35 @@ run "$b" sac__Hopper-v4__seed2 100 600  # stopped at 100k (last-10 means there: 
 run "$b" mdpo-kl__Reacher-v4__seed0 -9 -5
 run "$p" mdpo-tsallis__Walker2d-v4__seed0 10 20 30 40 50 60
 run "$p" sac__Walker2d-v4__seed0 10 20
+# Swimmer at 300k: last-10 means 13.5 + k (Auto) and 2.5 + 5k/6 (SAC), every Auto above: p = 2/70.
+for k in 0 1 2 3; do
+  run "$b" mdpo-auto__Swimmer-v4__seed$k $((11 + k)) $((12 + k)) $((13 + k)) $((14 + k)) $((15 + k)) $((16 + k))
+  run "$b" sac__Swimmer-v4__seed$k 0 $((1 + k)) $((2 + k)) $((3 + k)) $((4 + k)) $((5 + k))
+done
+run "$b" mdpo-auto__Reacher-v4__seed0 -4 -2
+printf 'start_step,end_step,cpu_s,wall_s\n0,60000,300,310\n50000,100000,150,160\n' \
+  > "$b/mdpo-kl__Reacher-v4__seed0/cpu.csv"  # 110,000 steps in 450 s: 244 per CPU second
 out=$(/usr/bin/python3 "$table" --runs "$b" "$p")
 grep -qF "| Hopper-v4 | 400 ± 226 (n = 3) · 250 | – | – | – | – |" <<< "$out" || fail "100k: $out"
 # 300k: 600 and 1200 (mean 900, 1.96·424.3/√2 = 588), last-10 means 350 and 516.7: 433.
 grep -qF "| Hopper-v4 | 900 ± 588 (n = 2) · 433 | – | – | – | Tianshou 3387.7 ± 114.6; Spinning Up 2887 ± 417 |" \
   <<< "$out" || fail "300k: $out"
-grep -qF "| Reacher-v4 | – | -5 (n = 1) · -7 | – | – | at 300k: Tianshou -3.6 ± 0.4 |" <<< "$out" ||
+grep -qF "| Reacher-v4 | – | -5 (n = 1) · -7 | – | -2 (n = 1) · -3 | at 300k: Tianshou -3.6 ± 0.4 |" <<< "$out" ||
   fail "a 100k task: $out"
 grep -qF "| Walker2d-v4 | – | – | 60 (n = 1) · 35 † | – |" <<< "$out" || fail "paper_1m: $out"
-[[ $(grep -c "^| Reacher-v4" <<< "$out") == 1 ]] || fail "Reacher past its 100k budget"
+[[ $(sed "/### The claims/q" <<< "$out" | grep -c "^| Reacher-v4") == 1 ]] || fail "Reacher past its 100k budget"
+grep -qF "above on 1 of 1 tasks; a difference at p < 0.05 on 1 (above on Swimmer-v4)" \
+  <<< "$out" || fail "the claim counted: $out"
+grep -qF "| Swimmer-v4 | 300k | 4, 4 | +11 | " <<< "$out" || fail "a claim's row: $out"
+grep -qF " | 0.029 (2/70) | above |" <<< "$out" || fail "the permutation p: $out"
+grep -qF "| Reacher-v4 | 100k | 1, 1 | +4 | – | – | untested (one run a side) |" <<< "$out" ||
+  fail "one run a side: $out"
+grep -qF "| Reacher-v4 | MDPO-KL | 1 | 110,000 | 0.12 | 244 |" <<< "$out" || fail "cost: $out"
+status=0
+echo "start_step,end_step,cpu_s" > "$b/mdpo-kl__Reacher-v4__seed0/cpu.csv"
+echo "0,x,1" >> "$b/mdpo-kl__Reacher-v4__seed0/cpu.csv"
+err=$(/usr/bin/python3 "$table" --runs "$b" 2>&1) || status=$?
+[[ $status == 2 && $(wc -l <<< "$err") == 1 && $err == *"cpu.csv"* ]] || fail "bad cpu.csv: $err"
 status=0
 err=$(/usr/bin/python3 "$table" --runs "$work/none" 2>&1) || status=$?
 [[ $status == 2 && $(wc -l <<< "$err") == 1 && $err == *"no such folder"* ]] || fail "missing: $err"

@@ -10,7 +10,9 @@ issue 31's fix, marked so). Prints markdown: per budget a table whose cell is th
 std / sqrt(n) of the deterministic evaluation return at that step over the runs that reached it,
 with n, and the mean over runs of each run's last 10 evaluations up to it; then the anchors. A
 task that ends at 100k (InvertedPendulum, InvertedDoublePendulum, Reacher) shows the anchors at
-300k beside its 100k row, said so.
+300k beside its 100k row, said so. Then the claims of the paper and of MDPO's authors, task by
+task at the largest budget both algorithms reached (Welch's interval and the exact permutation
+test on each run's last-10 mean), counted over tasks; then each task's cost from cpu.csv.
 """
 import argparse
 import csv
@@ -22,7 +24,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "scripts"))
-import stats  # noqa: E402  (scripts/stats.py: the mean and its 95% interval, as aggregate's)
+import stats  # noqa: E402  (scripts/stats.py: the statistics of aggregate's tables)
 
 ALGOS = [("sac", "SAC"), ("mdpo-kl", "MDPO-KL"), ("mdpo-tsallis", "MDPO-Tsallis"),
          ("mdpo-auto", "MDPO-Auto")]
@@ -31,6 +33,12 @@ TASKS = ["Hopper-v4", "HalfCheetah-v4", "Walker2d-v4", "Ant-v4", "Humanoid-v4", 
 SHORT = {"InvertedPendulum-v4", "InvertedDoublePendulum-v4", "Reacher-v4"}  # 100k budgets
 BUDGETS = [100000, 300000, 1000000]
 RUN = re.compile(r"([a-z-]+)__([A-Za-z0-9]+-v\d)__seed(\d+)")
+# (A, B, who said A beats B or matches it): the MDPO-Auto report calls MDPO-Tsallis "MDPO".
+CLAIMS = [("mdpo-auto", "mdpo-tsallis", "the report: MDPO-Auto outperforms off-policy MDPO"),
+          ("mdpo-auto", "mdpo-kl", "the report's claim, against MDPO-KL"),
+          ("mdpo-auto", "sac", "the report: MDPO-Auto is clearly better than SAC"),
+          ("mdpo-tsallis", "sac", "Tomar et al. and the report: MDPO-Tsallis outperforms SAC"),
+          ("mdpo-kl", "sac", "Tomar et al.: MDPO-KL is on par with SAC")]
 
 
 def fail(msg):
@@ -39,8 +47,9 @@ def fail(msg):
 
 
 def load(folders):
-    """{(algo, env): [[(step, return), ...] per run]}, and the runs that came from paper_1m."""
-    runs, unfixed = {}, set()
+    """{(algo, env): [[(step, return), ...] per run]}, the runs that came from paper_1m, and
+    {(algo, env): [(env steps, CPU seconds) per run with a cpu.csv]}."""
+    runs, unfixed, cpu = {}, set(), {}
     for folder in folders:
         if not os.path.isdir(folder):
             fail(f"{folder}: no such folder of runs")
@@ -54,9 +63,32 @@ def load(folders):
             except (OSError, KeyError, ValueError) as e:
                 fail(f"{folder}/{name}/eval.csv: {e}")
             runs.setdefault((m.group(1), m.group(2)), []).append(rows)
+            cost = load_cpu(os.path.join(folder, name, "cpu.csv"))
+            if cost:
+                cpu.setdefault((m.group(1), m.group(2)), []).append(cost)
             if "paper_1m" in folder and m.group(1) == "mdpo-tsallis":
                 unfixed.add((m.group(1), m.group(2)))
-    return runs, unfixed
+    return runs, unfixed, cpu
+
+
+def load_cpu(path):
+    """A run's env steps and CPU seconds over its processes (cpu.csv: one row per process, from
+    the step it started at; a resumed process repeats the steps since the checkpoint, which
+    counts as cost), or None without the file."""
+    if not os.path.exists(path):
+        return None
+    try:
+        with open(path) as f:
+            rows = [(int(r["start_step"]), int(r["end_step"]), float(r["cpu_s"]))
+                    for r in csv.DictReader(f)]
+    except (OSError, KeyError, ValueError) as e:
+        fail(f"{path}: {e}")
+    return sum(e - s for s, e, _ in rows), sum(c for _, _, c in rows)
+
+
+def last10(run, budget):
+    tail = [v for s, v in run if s <= budget][-10:]
+    return sum(tail) / len(tail)
 
 
 def cell(per_run, budget):
@@ -64,11 +96,95 @@ def cell(per_run, budget):
     if not reached:
         return "–"
     at = [dict(r)[budget] for r in reached]
-    tails = [[v for s, v in r if s <= budget][-10:] for r in reached]
-    last10 = [sum(t) / len(t) for t in tails]
+    tails = [last10(r, budget) for r in reached]
     m, ci = stats.mean_ci(at)
     spread = f" ± {ci:.0f}" if len(at) > 1 else ""
-    return f"{m:.0f}{spread} (n = {len(at)}) · {sum(last10) / len(last10):.0f}"
+    return f"{m:.0f}{spread} (n = {len(at)}) · {sum(tails) / len(tails):.0f}"
+
+
+def compare(runs, a, b, env):
+    """A against B on a task at the largest budget both reached: the budget, each side's last-10
+    means, and the verdict with its numbers (a test needs two runs a side)."""
+    for budget in reversed(BUDGETS):
+        xa = [last10(r, budget) for r in runs.get((a, env), []) if budget in dict(r)]
+        xb = [last10(r, budget) for r in runs.get((b, env), []) if budget in dict(r)]
+        if xa and xb:
+            break
+    else:
+        return None
+    diff = sum(xa) / len(xa) - sum(xb) / len(xb)
+    if len(xa) < 2 or len(xb) < 2:
+        return budget, xa, xb, diff, "–", "–", "untested (one run a side)"
+    _, half, _ = stats.welch(xa, xb)
+    hits, splits = stats.permutation_p(xa, xb)
+    p = hits / splits
+    verdict = "no difference shown" if p >= 0.05 else ("above" if diff > 0 else "below")
+    return (budget, xa, xb, diff, f"{diff - half:+.0f} to {diff + half:+.0f}",
+            f"{p:.3f} ({hits}/{splits})", verdict)
+
+
+def budget_name(budget):
+    return f"{budget // 1000}k" if budget < 1000000 else f"{budget // 1000000}M"
+
+
+def claims(runs, unfixed):
+    """The claims, task by task, and over the tasks compared: how many had A's mean above B's
+    and how many a difference at p < 0.05 either way."""
+    name = dict(ALGOS)
+    out = ["### The claims, task by task\n",
+           "A against B on each task at the largest budget both reached, by each run's mean of "
+           "its last 10 evaluations: A − B, Welch's 95% interval, the exact two-sided permutation"
+           " test's p (the smallest p 3 seeds a side can give is 0.1, 5 a side 0.008), and the "
+           "verdict at p < 0.05 (one run a side is not tested). The p are not corrected for the many "
+           "tests: with five claims on nine tasks, one in twenty would pass 0.05 by chance.\n"]
+    for a, b, who in CLAIMS:
+        rows, above, shown = [], 0, []
+        for env in TASKS:
+            got = compare(runs, a, b, env)
+            if got is None:
+                continue
+            budget, xa, xb, diff, ci, p, verdict = got
+            above += diff > 0
+            if verdict in ("above", "below"):
+                shown.append(f"{verdict} on {env}")
+            mark = " †" if unfixed & {(a, env), (b, env)} else ""
+            rows.append(f"| {env}{mark} | {budget_name(budget)} | {len(xa)}, {len(xb)} | {diff:+.0f} |"
+                        f" {ci} | {p} | {verdict} |")
+        out.append(f"**{name[a]} against {name[b]}** ({who}).")
+        if not rows:
+            out.append(" No task has runs of both yet.\n")
+            continue
+        out.append(f" {name[a]}'s mean is above on {above} of {len(rows)} tasks; a difference"
+                   f" at p < 0.05 on {len(shown)}" + (f" ({', '.join(shown)})" if shown else "")
+                   + ".\n")
+        out.append("| task | at | n (A, B) | A − B | 95% CI (Welch) | p (permutation) | A is |")
+        out.append("|---|---|---|---|---|---|---|")
+        out += rows + [""]
+    return "\n".join(out)
+
+
+def costs(cpu):
+    """Per task and algorithm: CPU hours per run, over the runs with a cpu.csv, and env steps per
+    CPU second (evaluations included)."""
+    if not cpu:
+        return ""
+    out = ["### What each run cost\n",
+           "From the runs' cpu.csv (the CPU time of every process a run had, a resumed one's "
+           "repeated steps included; a run moved from another machine has it from its move on): CPU "
+           "hours per run over the env steps its cpu.csv covers, and env steps per CPU second, "
+           "on the machines the benchmark's README names.\n",
+           "| task | algorithm | runs | env steps covered per run | CPU hours per run |"
+           " env steps per CPU second |", "|---|---|---|---|---|---|"]
+    for env in TASKS:
+        for algo, label in ALGOS:
+            got = cpu.get((algo, env))
+            if not got:
+                continue
+            steps, secs = sum(s for s, _ in got), sum(c for _, c in got)
+            rate = f"{steps / secs:.0f}" if secs > 0 else "–"
+            out.append(f"| {env} | {label} | {len(got)} | {steps / len(got):,.0f} |"
+                       f" {secs / len(got) / 3600:.2f} | {rate} |")
+    return "\n".join(out) + "\n"
 
 
 def anchor_text(anchors, sources, env, budget):
@@ -83,7 +199,7 @@ def main():
                    default=[os.path.join(HERE, "runs"), os.path.join(HERE, "..", "paper_1m", "runs")])
     p.add_argument("--anchors", default=os.path.join(HERE, "anchors.json"))
     a = p.parse_args()
-    runs, unfixed = load(a.runs)
+    runs, unfixed, cpu = load(a.runs)
     try:
         with open(a.anchors) as f:
             doc = json.load(f)
@@ -112,11 +228,13 @@ def main():
                 text = "at 300k: " + text
             lines.append("| " + " | ".join([env] + cells + [text]) + " |")
         if len(lines) > 2:
-            print(f"### At {budget // 1000}k\n" if budget < 1000000 else "### At 1M\n")
+            print(f"### At {budget_name(budget)}\n")
             print("\n".join(lines) + "\n")
     if unfixed:
         print("† The paper sweep's MDPO-Tsallis (`../paper_1m`), without issue 31's `--mean-bound "
-              "9`; the benchmark's MDPO-Tsallis runs have it.")
+              "9`; the benchmark's MDPO-Tsallis runs have it.\n")
+    print(claims(runs, unfixed))
+    print(costs(cpu), end="")
 
 
 if __name__ == "__main__":
