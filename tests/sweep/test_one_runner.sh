@@ -47,6 +47,9 @@ sweep status "$grown" --dir "$d" > "$work/status.log"
 [[ $(snapshot) == "$before" ]] || fail "status wrote into the sweep folder"
 grep -q "the sweep file has 2 runs that the manifest does not" "$work/status.log" ||
   fail "status does not say the sweep file gained runs"
+# Read by a pipe that closes before it writes (status | head; here | true): no traceback.
+err=$( (sweep status "$grown" --dir "$d" | true) 2>&1 || true)
+[[ -z $err ]] || fail "status | true: $err"
 sweep status "$grown" --dir "$work/none" > /dev/null 2>&1 && fail "status of a missing folder succeeded"
 [[ ! -e $work/none ]] || fail "status made a missing folder"
 # The grown sweep keeps the four runs' indices and adds its two after them.
