@@ -9,10 +9,12 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 /usr/bin/python3 - "$mdpo" "$root/examples/policies" <<'PY'
-import json, re, subprocess, sys
+import json, os, re, subprocess, sys
 mdpo, folder = sys.argv[1], sys.argv[2]
 policies = json.load(open(f"{folder}/policies.json"))["policies"]
-assert len(policies) >= 8, "fewer shipped policies than the table had"
+assert len(policies) >= 10, "fewer shipped policies than the table had"
+files = sorted(f for f in os.listdir(folder) if f.endswith(".bin"))
+assert files == sorted(p["file"] for p in policies), "files without a row, or rows without a file"
 for p in policies:
     c = p["check"]
     out = subprocess.run([mdpo, "eval", f"{folder}/{p['file']}", "--episodes", str(c["episodes"]),
