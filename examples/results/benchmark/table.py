@@ -231,8 +231,8 @@ def main():
             print(f"### At {budget_name(budget)}\n")
             print("\n".join(lines) + "\n")
     if unfixed:
-        print("† The paper sweep's MDPO-Tsallis (`../paper_1m`), without issue 31's `--mean-bound "
-              "9`; the benchmark's MDPO-Tsallis runs have it.\n")
+        print("† The paper sweep's MDPO-Tsallis (`../paper_1m`), without issue 31's bounds "
+              "(`--log-std-max 0 --mean-bound 3`); the benchmark's MDPO-Tsallis runs have them.\n")
     print(claims(runs, unfixed))
     print(costs(cpu), end="")
 
