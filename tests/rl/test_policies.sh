@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The shipped policies (examples/policies, issue 30): every one loads in `mdpo eval` on a fresh
-# clone and, over its 3 recorded episodes, returns what policies.json records, within the
-# 10-episode spread of its run's evaluation at that step. And one gives a video.
+# clone and, over its 3 recorded episodes, returns what policies.json records (exactly, on the
+# CPU kind and build that recorded it), within 4 standard errors of the difference of two
+# 3-episode means (from the 10-episode spread of its run's evaluation). And one gives a video.
 #   tests/rl/test_policies.sh MDPO_BINARY
 set -euo pipefail
 mdpo=$1
@@ -9,7 +10,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 /usr/bin/python3 - "$mdpo" "$root/examples/policies" <<'PY'
-import json, os, re, subprocess, sys
+import json, math, os, re, subprocess, sys
 mdpo, folder = sys.argv[1], sys.argv[2]
 policies = json.load(open(f"{folder}/policies.json"))["policies"]
 assert len(policies) >= 10, "fewer shipped policies than the table had"
@@ -22,8 +23,13 @@ for p in policies:
     got = [float(x) for x in re.findall(r"episode \d+: return (\S+)", out)]
     want = sum(c["returns"]) / len(c["returns"])
     mean = sum(got) / len(got)
-    ok = abs(mean - want) <= p["eval_10"]["std"]
-    print(f"{p['file']}: {mean:.2f} against {want:.2f} (spread {p['eval_10']['std']}): "
+    # Another kernel (another CPU, or the sanitizer build) rounds differently, and an episode's
+    # trajectory then parts from the recorded one: the 3 episodes become new draws of the
+    # policy's return. Two means of 3 draws differ by std * sqrt(2/3) in one standard error;
+    # allow 4 of them, plus 1% of the return for policies whose episodes barely vary.
+    tol = 4 * p["eval_10"]["std"] * math.sqrt(2 / 3) + 0.01 * abs(want)
+    ok = abs(mean - want) <= tol
+    print(f"{p['file']}: {mean:.2f} against {want:.2f} (within {tol:.2f}): "
           f"{'ok' if ok else 'FAILED'}")
     assert ok and len(got) == c["episodes"]
 PY

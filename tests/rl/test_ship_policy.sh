@@ -31,7 +31,8 @@ ship "$run" > /dev/null  # again: the row is replaced, not added
 /usr/bin/python3 - "$mdpo" "$MDPO_POLICIES" <<'PY'
 import json, re, subprocess, sys
 mdpo, folder = sys.argv[1], sys.argv[2]
-p = [p for p in json.load(open(f"{folder}/policies.json"))["policies"] if p["algo"] == "mdpo-kl"][0]
+p = [p for p in json.load(open(f"{folder}/policies.json"))["policies"]
+     if p["file"] == "mdpo-kl__InvertedPendulum-v4.bin"][0]  # this test's, not a shipped one
 out = subprocess.run([mdpo, "eval", f"{folder}/{p['file']}", "--episodes", "3", "--seed", "1"],
                      capture_output=True, text=True, check=True).stdout
 assert [float(x) for x in re.findall(r"episode \d+: return (\S+)", out)] == p["check"]["returns"]
