@@ -135,8 +135,8 @@ def claims(runs, unfixed):
            "A against B on each task at the largest budget both reached, by each run's mean of "
            "its last 10 evaluations: A − B, Welch's 95% interval, the exact two-sided permutation"
            " test's p (the smallest p 3 seeds a side can give is 0.1, 5 a side 0.008), and the "
-           "verdict at p < 0.05 (one run a side is not tested). The p are not corrected for the many "
-           "tests: with five claims on nine tasks, one in twenty would pass 0.05 by chance.\n"]
+           "verdict at p < 0.05 (one run a side is not tested). The p are not corrected for the "
+           "many tests: with five claims on nine tasks, one in twenty would pass 0.05 by chance.\n"]
     for a, b, who in CLAIMS:
         rows, above, shown = [], 0, []
         for env in TASKS:
@@ -148,8 +148,8 @@ def claims(runs, unfixed):
             if verdict in ("above", "below"):
                 shown.append(f"{verdict} on {env}")
             mark = " †" if unfixed & {(a, env), (b, env)} else ""
-            rows.append(f"| {env}{mark} | {budget_name(budget)} | {len(xa)}, {len(xb)} | {diff:+.0f} |"
-                        f" {ci} | {p} | {verdict} |")
+            rows.append(f"| {env}{mark} | {budget_name(budget)} | {len(xa)}, {len(xb)} |"
+                        f" {diff:+.0f} | {ci} | {p} | {verdict} |")
         out.append(f"**{name[a]} against {name[b]}** ({who}).")
         if not rows:
             out.append(" No task has runs of both yet.\n")
@@ -170,8 +170,8 @@ def costs(cpu):
         return ""
     out = ["### What each run cost\n",
            "From the runs' cpu.csv (the CPU time of every process a run had, a resumed one's "
-           "repeated steps included; a run moved from another machine has it from its move on): CPU "
-           "hours per run over the env steps its cpu.csv covers, and env steps per CPU second, "
+           "repeated steps included; a run moved from another machine has it from its move on): "
+           "CPU hours per run over the env steps its cpu.csv covers, and env steps per CPU second, "
            "on the machines the benchmark's README names.\n",
            "| task | algorithm | runs | env steps covered per run | CPU hours per run |"
            " env steps per CPU second |", "|---|---|---|---|---|---|"]
