@@ -112,7 +112,10 @@ def state(d, i, argv, own=False):
         if code == "0" and (os.path.exists(os.path.join(run_dir, "policy.bin")) or
                             os.path.exists(os.path.join(run_dir, "restored"))):
             return "finished"
-        if code.startswith("paused ") and has_checkpoint:
+        # A paused run restored from its committed files has no checkpoint: it is at its step
+        # for this stage, and a later stage runs it again from step 0 (run_one).
+        if code.startswith("paused ") and (has_checkpoint or
+                                           os.path.exists(os.path.join(run_dir, "restored"))):
             return code
         if code == "1" and diverged(d, i):
             code = "2"
@@ -210,8 +213,9 @@ def flag_of(argv, name):
     return argv[argv.index(name) + 1] if name in argv else None
 
 
-def restore(d, src, commit):
-    """Marks as finished the runs of D that finished in src (the module docstring)."""
+def restore(d, src, commit, until=0):
+    """Marks as finished the runs of D that finished in src, and with `until` as paused the runs
+    that reached that step there (the module docstring)."""
     taken = 0
     for i, argv in enumerate(manifest(d)):
         run_dir = run_dir_of(argv)
@@ -246,6 +250,8 @@ def restore(d, src, commit):
             code = "2"
         elif last_step_in(from_dir, "eval.csv") == budget or last_step_in(from_dir) == budget:
             code = "0"
+        elif until > 0 and max(last_step_in(from_dir, "eval.csv"), last_step_in(from_dir)) >= until:
+            code = f"paused {until}"  # at the stage there: it runs here only past the stage
         else:
             continue  # not finished there: it runs here from step 0
         # The status first: a run folder without it would start again from step 0.
@@ -259,8 +265,8 @@ def restore(d, src, commit):
         os.chmod(tmp, 0o755)
         os.replace(tmp, run_dir)
         taken += 1
-        print(f"sweep: {name}: {'finished' if code == '0' else 'failed (settled)'} in "
-              f"{from_dir}: restored")
+        what = {"0": "finished", "2": "failed (settled)"}.get(code, code)
+        print(f"sweep: {name}: {what} in {from_dir}: restored")
     print(f"sweep: {taken} runs restored; {summary(d, manifest(d))}")
     return 0
 

@@ -12,8 +12,16 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "ship-policy: $*"; exit 1; }
 export MDPO_POLICIES=$work/policies
 cp -r "$root/examples/policies" "$MDPO_POLICIES"
-n0=$(/usr/bin/python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['policies']))" \
-  "$MDPO_POLICIES/policies.json")
+# The copy without this test's task and algorithm (which may be shipped), so that it is added.
+rm -f "$MDPO_POLICIES/mdpo-kl__InvertedPendulum-v4.bin"
+n0=$(/usr/bin/python3 - "$MDPO_POLICIES/policies.json" <<'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))
+t["policies"] = [p for p in t["policies"] if p["file"] != "mdpo-kl__InvertedPendulum-v4.bin"]
+json.dump(t, open(sys.argv[1], "w"), indent=2)
+print(len(t["policies"]))
+PY
+)
 run=$work/mdpo-kl__InvertedPendulum-v4__seed0
 "$mdpo" train --algo mdpo --env InvertedPendulum-v4 --total-timesteps 1200 --learning-starts 1000 \
   --eval-freq 600 --eval-episodes 2 --log-freq 600 --checkpoint-freq 1200 --seed 0 --threads 1 \

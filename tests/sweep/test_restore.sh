@@ -2,7 +2,8 @@
 # `sweep restore` takes runs that finished elsewhere (here: a first sweep's small outputs, as
 # committed results keep them) as finished in a new sweep folder, the way a new machine resumes
 # a sweep whose folder is gone: a restored run is not run again, a run that had not finished
-# runs from step 0, one that failed for good there (a file `failed`) is settled here, --commit
+# runs from step 0 (with a stage it reached there: paused at it, then from step 0 past it), one
+# that failed for good there (a file `failed`) is settled here, --commit
 # leaves out another binary's runs, and a run of other settings is an error that restores
 # nothing.
 set -euo pipefail
@@ -54,6 +55,25 @@ cmp -s "$work/first/runs/sac__InvertedPendulum-v4__seed1/eval.csv" \
 # Again: nothing more to restore, the folders here are kept.
 sweep restore "$work/two.json" --dir "$d" --from "$kept" > "$work/r2.log"
 grep -q "0 runs restored; 2/2 finished" "$work/r2.log" || fail "again: $(cat "$work/r2.log")"
+
+# A stage: a run that reached it there is restored as paused at it, without a checkpoint; the
+# stage runs nothing, and the next one runs it again from step 0 to the same rows.
+d=$work/staged
+sweep restore "$work/two.json" --dir "$d" --from "$kept" --until 1000 > "$work/r5.log"
+grep -q "seed1: paused 1000 in .*restored" "$work/r5.log" || fail "stage: $(cat "$work/r5.log")"
+grep -q "^ *1  paused 1000 " <<< "$(sweep status "$work/two.json" --dir "$d")" || fail "not paused"
+sweep local "$work/two.json" --dir "$d" --jobs 2 --until 1000 > "$work/s1.log" 2>&1 ||
+  fail "stage sweep: $(cat "$work/s1.log")"
+grep -q "2 of 2 runs already done to step 1000; running 0" "$work/s1.log" || fail "$(cat "$work/s1.log")"
+sweep local "$work/two.json" --dir "$d" --jobs 2 > "$work/s2.log" 2>&1 ||
+  fail "after the stage: $(cat "$work/s2.log")"
+grep -q "1 of 2 runs already done; running 1" "$work/s2.log" || fail "$(cat "$work/s2.log")"
+cmp -s "$work/first/runs/sac__InvertedPendulum-v4__seed1/eval.csv" \
+  "$d/runs/sac__InvertedPendulum-v4__seed1/eval.csv" || fail "seed 1 from step 0: eval.csv differs"
+# Without the last two columns, the timings.
+untimed() { rev "$1/runs/sac__InvertedPendulum-v4__seed1/progress.csv" | cut -d, -f3- | rev; }
+[[ $(untimed "$work/first") == $(untimed "$d") ]] || fail "seed 1 from step 0: progress.csv differs"
+[[ ! -e $d/runs/sac__InvertedPendulum-v4__seed1/restored ]] || fail "the rerun kept 'restored'"
 
 # A run that failed there for good (diverged: its folder holds mdpo's last line) is settled here.
 echo "mdpo: step 900: the critic loss is infinite; stopped (the last checkpoint is intact)" \
