@@ -247,7 +247,7 @@ class PyPolicy {
     py::dict d;
     const bool tanh = c.log_std_bound == mdpo::rl::LogStdBound::kTanh;
     d["log_std"] = tanh ? "tanh" : "clamp";
-    d["log_std_min"] = tanh ? mdpo::rl::kTanhLogStdMin : mdpo::rl::kClampLogStdMin;
+    d["log_std_min"] = tanh ? mdpo::rl::kTanhLogStdMin : c.log_std_min;
     d["log_std_max"] = c.log_std_max;
     d["mean_bound"] = c.mean_bound;  // 0: none
     return d;

@@ -14,9 +14,10 @@ struct AgentConfig {
   Index obs_dim = 0, act_dim = 0;
   std::vector<Index> hidden = {256, 256};
   LogStdBound log_std_bound = LogStdBound::kClamp;
-  double squash_eps = 0;   // log pi's squash term (PolicyConfig)
-  double mean_bound = 0;   // the pre-squash mean's clamp (PolicyConfig); 0: none
-  double log_std_max = 2;  // the top of log sigma's range (PolicyConfig)
+  double squash_eps = 0;                 // log pi's squash term (PolicyConfig)
+  double mean_bound = 0;                 // the pre-squash mean's clamp (PolicyConfig); 0: none
+  double log_std_max = 2;                // the top of log sigma's range (PolicyConfig)
+  double log_std_min = kClampLogStdMin;  // the bottom of the clamped range (PolicyConfig)
   double gamma = 0.99, tau = 0.005;
   double policy_lr = 3e-4, q_lr = 3e-4, coef_lr = 3e-4;
   bool auto_coef = true;   // learn alpha / lambda

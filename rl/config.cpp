@@ -260,9 +260,12 @@ const std::vector<Flag>& flags() {
        [](TrainConfig& c, const std::string& v) { c.hidden = parse_hidden(v); },
        [](const TrainConfig& c) { return hidden_text(c.hidden); }, false, true, true},
       MDPO_ENUM(log_std_bound, "log-std-bound",
-                "clamp ([-20, M], SB3) or tanh ([-5, M], CleanRL), M = --log-std-max",
+                "clamp ([m, M], SB3) or tanh ([-5, M], CleanRL), m = --log-std-min, "
+                "M = --log-std-max",
                 kLogStdBounds),
       MDPO_NUM(log_std_max, "log-std-max", "the top of log sigma's range (SB3's and CleanRL's 2)"),
+      MDPO_NUM(log_std_min, "log-std-min",
+               "the bottom of log sigma's clamped range (SB3's -20; tanh's is CleanRL's -5)"),
       MDPO_NUM(mean_bound, "mean-bound",
                "clamp the policy's pre-squash mean to [-B, B] (rlkit's and CQL's 9, where tanh "
                "is +-1 in float32); 0: not clamped (SB3, the released MDPO code)"),

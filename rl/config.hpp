@@ -75,9 +75,10 @@ struct TrainConfig {
   std::int64_t probe_from = 0, probe_to = 0;
   std::vector<Index> hidden = {256, 256};
   LogStdBound log_std_bound = LogStdBound::kClamp;
-  double squash_eps = 0;   // of log pi's squash term: 0 exact, else log(1 - a^2 + eps)
-  double mean_bound = 0;   // the policy's pre-squash mean clamped to [-b, b]; 0: not clamped
-  double log_std_max = 2;  // the top of log sigma's range
+  double squash_eps = 0;     // of log pi's squash term: 0 exact, else log(1 - a^2 + eps)
+  double mean_bound = 0;     // the policy's pre-squash mean clamped to [-b, b]; 0: not clamped
+  double log_std_max = 2;    // the top of log sigma's range
+  double log_std_min = -20;  // the bottom of log sigma's clamped range (SB3's)
   CoefLossForm coef_loss = CoefLossForm::kLog;
   LogType log_type = LogType::kQLog;  // MDPO's l_q: floored q-log (its code) or plain log
   TsallisEstimator tsallis_estimator = TsallisEstimator::kSample;  // MDPO-Tsallis q = 2's l_2

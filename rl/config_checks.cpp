@@ -152,6 +152,10 @@ void finalize(TrainConfig& c) {
   require(c.squash_eps >= 0 && c.squash_eps < 1, "--squash-eps: must be in [0, 1)");
   require(c.mean_bound >= 0 && c.mean_bound <= 100, "--mean-bound: must be in [0, 100]");
   require(c.log_std_max > -5 && c.log_std_max <= 2, "--log-std-max: must be in (-5, 2]");
+  require(c.log_std_min >= -20 && c.log_std_min < c.log_std_max,
+          "--log-std-min: must be in [-20, --log-std-max)");
+  require(c.log_std_bound == LogStdBound::kClamp || c.log_std_min == -20,
+          "--log-std-min: sets the clamp's floor; --log-std-bound tanh's range starts at -5");
   require(c.tsallis_estimator == TsallisEstimator::kSample ||
               (c.bregman == Bregman::kTsallis && c.tsallis_q == 2 && c.squash_eps == 0),
           "--tsallis-estimator exact: needs --bregman tsallis --tsallis-q 2 and --squash-eps 0 "
@@ -194,6 +198,7 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   a.squash_eps = c.squash_eps;
   a.mean_bound = c.mean_bound;
   a.log_std_max = c.log_std_max;
+  a.log_std_min = c.log_std_min;
   a.gamma = c.gamma;
   a.tau = c.tau;
   a.policy_lr = c.policy_lr;

@@ -22,7 +22,7 @@ class Mdpo final : public Agent {
       : c_(c),
         init_(nn::Rng::stream(seed, "init")),
         policy_(PolicyConfig{c.obs_dim, c.act_dim, c.hidden, c.log_std_bound, c.squash_eps,
-                             c.mean_bound, c.log_std_max},
+                             c.mean_bound, c.log_std_max, c.log_std_min},
                 init_),
         old_policy_(policy_),
         q1_(sizes(c.obs_dim + c.act_dim), "q1", init_),

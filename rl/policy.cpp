@@ -19,6 +19,12 @@ TanhGaussianPolicy<T>::TanhGaussianPolicy(const PolicyConfig& config, nn::Rng& r
   if (!(config.log_std_max > kTanhLogStdMin && config.log_std_max <= 2)) {
     throw std::invalid_argument(name + ": log_std_max must be in (-5, 2]");
   }
+  if (!(config.log_std_min >= kClampLogStdMin && config.log_std_min < config.log_std_max)) {
+    throw std::invalid_argument(name + ": log_std_min must be in [-20, log_std_max)");
+  }
+  if (config.log_std_bound == LogStdBound::kTanh && config.log_std_min != kClampLogStdMin) {
+    throw std::invalid_argument(name + ": log_std_min is the clamp's; tanh's range starts at -5");
+  }
   std::vector<Index> sizes = {config.obs_dim};
   sizes.insert(sizes.end(), config.hidden.begin(), config.hidden.end());
   trunk_ = nn::MLP<T>(sizes, name + ".trunk", rng, /*relu_last=*/true);
@@ -46,7 +52,7 @@ Var<T> TanhGaussianPolicy<T>::bound_mean(Var<T> raw) const {
 template <class T>
 Var<T> TanhGaussianPolicy<T>::bound_log_std(Var<T> raw) const {
   if (config_.log_std_bound == LogStdBound::kClamp) {
-    return ad::clamp(raw, T(kClampLogStdMin), T(config_.log_std_max));
+    return ad::clamp(raw, T(config_.log_std_min), T(config_.log_std_max));
   }
   const T half_range = T(0.5 * (config_.log_std_max - kTanhLogStdMin));
   return (ad::tanh(raw) + T(1)) * half_range + T(kTanhLogStdMin);

@@ -20,12 +20,13 @@ using nn::Grad;
 
 // How the log_std head's output is bounded.
 enum class LogStdBound {
-  kClamp,  // clamp to [-20, 2], zero gradient outside (SB3, SB2, MDPO's code): the default
+  kClamp,  // clamp to [-20, 2] by default, zero gradient outside (SB3, SB2, MDPO's code)
   kTanh,   // -5 + 3.5 (tanh(x) + 1), a smooth squash into [-5, 2] (CleanRL)
 };
 
-// The bottom of log sigma's range: SB3's LOG_STD_MIN when clamped, CleanRL's when
-// tanh-squashed; the top is PolicyConfig::log_std_max (both libraries' 2 by default).
+// The bottom of log sigma's range: SB3's LOG_STD_MIN when clamped (PolicyConfig::log_std_min's
+// default), CleanRL's when tanh-squashed; the top is PolicyConfig::log_std_max (both libraries'
+// 2 by default).
 inline constexpr double kClampLogStdMin = -20, kTanhLogStdMin = -5;
 
 struct PolicyConfig {
@@ -45,6 +46,10 @@ struct PolicyConfig {
   // by default. MDPO-Tsallis's expected l_2 grows as e^(sigma^2) (rl/expected_l2.hpp): at
   // sigma = e^2 it is ~1e22, at sigma = 1 below 1 (issue 31).
   double log_std_max = 2;
+  // The lower end of the clamped range (the tanh range's is kTanhLogStdMin): SB3's -20 by
+  // default. The expected l_2 also grows as 1/sigma as sigma -> 0: at the floor -20 it is ~1e8
+  // per dimension at mu = 0, at CleanRL's -5 below 1e2 (issue 31).
+  double log_std_min = kClampLogStdMin;
 };
 
 // The Gaussian before the squash, per state: both B x A; squash_eps is its policy's.

@@ -224,6 +224,7 @@ void put_policy_meta(nn::TensorArchive& a, const TrainConfig& c, Index obs_dim, 
   // Only where set, so that a run without it writes the files it always wrote.
   if (c.mean_bound > 0) a.put_string("meta.mean_bound", num(c.mean_bound));
   if (c.log_std_max != 2) a.put_string("meta.log_std_max", num(c.log_std_max));
+  if (c.log_std_min != kClampLogStdMin) a.put_string("meta.log_std_min", num(c.log_std_min));
 }
 
 namespace {
@@ -263,9 +264,17 @@ void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string&
   } catch (const UsageError& e) {
     throw nn::FormatError(std::string("policy: bad network settings in meta: ") + e.what());
   }
-  // The trained policy's own bounds, written only where set (--mean-bound, --log-std-max).
+  // The trained policy's own bounds, written only where set (--mean-bound, --log-std-max,
+  // --log-std-min).
   optional_meta_number(a, "meta.mean_bound", 0, 100, pc.mean_bound);
   optional_meta_number(a, "meta.log_std_max", kTanhLogStdMin, 2, pc.log_std_max);
+  optional_meta_number(a, "meta.log_std_min", kClampLogStdMin, 2, pc.log_std_min);
+  if (pc.log_std_min >= pc.log_std_max ||
+      (pc.log_std_bound == LogStdBound::kTanh && pc.log_std_min != kClampLogStdMin)) {
+    throw nn::FormatError("policy: meta.log_std_min " + num(pc.log_std_min) +
+                          " does not fit its range (log_std_max " + num(pc.log_std_max) + ", " +
+                          name_of(pc.log_std_bound) + ")");
+  }
 }
 
 void check_policy_meta(const nn::TensorArchive& a, const TrainConfig& c, Index obs_dim,

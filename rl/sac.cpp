@@ -21,7 +21,7 @@ class Sac final : public Agent {
       : c_(c),
         init_(nn::Rng::stream(seed, "init")),
         policy_(PolicyConfig{c.obs_dim, c.act_dim, c.hidden, c.log_std_bound, c.squash_eps,
-                             c.mean_bound, c.log_std_max},
+                             c.mean_bound, c.log_std_max, c.log_std_min},
                 init_),
         q1_(critic_sizes(c), "q1", init_),
         q2_(critic_sizes(c), "q2", init_),

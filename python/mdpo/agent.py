@@ -154,8 +154,9 @@ def _state_dict(policy):
         trunk = nn.Sequential(nn.Linear(obs, h1), nn.ReLU(), nn.Linear(h1, h2), nn.ReLU(), ...)
         mu = nn.Linear(h_last, act); log_std = nn.Linear(h_last, act)
     action = low + (tanh(mu(trunk(obs))) + 1) / 2 * (high - low), with mu clamped to
-    [-mean_bound, mean_bound] if mean_bound > 0; log sigma is clamped to [-20, log_std_max] (or
-    tanh-squashed into [-5, log_std_max] with --log-std-bound tanh): policy_bounds() gives them.
+    [-mean_bound, mean_bound] if mean_bound > 0; log sigma is clamped to [log_std_min,
+    log_std_max] (-20 and 2 by default; or tanh-squashed into [-5, log_std_max] with
+    --log-std-bound tanh): policy_bounds() gives them.
     Weights (out, in)."""
     out = {}
     for name, value in policy.parameters().items():

@@ -33,12 +33,12 @@ def test_the_state_dict_in_torch_takes_mdpos_deterministic_actions(tmp_path, env
 
 
 def test_a_bounded_policy_in_torch_clamps_as_its_bounds_say(tmp_path):
-    """--mean-bound and --log-std-max (the MDPO-Tsallis preset's) reach policy_bounds, and the
-    torch model that clamps mu there takes mdpo's deterministic actions."""
+    """--mean-bound, --log-std-max and --log-std-min (the MDPO-Tsallis preset's bounds) reach
+    policy_bounds, and the torch model that clamps mu there takes mdpo's deterministic actions."""
     agent = mdpo.Agent("sac", env="InvertedPendulum-v4", seed=2, mean_bound=0.05, log_std_max=0,
-                       **SMALL).learn(1000, run_dir=str(tmp_path / "r"))
+                       log_std_min=-5, **SMALL).learn(1000, run_dir=str(tmp_path / "r"))
     b = agent.policy_bounds()
-    assert b == {"log_std": "clamp", "log_std_min": -20.0, "log_std_max": 0.0, "mean_bound": 0.05}
+    assert b == {"log_std": "clamp", "log_std_min": -5.0, "log_std_max": 0.0, "mean_bound": 0.05}
     assert mdpo.load(str(tmp_path / "r")).policy_bounds() == b
     sd = agent.policy_state_dict()
     nn = torch.nn

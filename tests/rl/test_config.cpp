@@ -200,6 +200,22 @@ TEST_CASE("config: --log-std-max and --tsallis-estimator reach the agent, bad on
   CHECK(old.log_std_max == 2);
 }
 
+TEST_CASE("config: --log-std-min reaches the agent and config.json, bad ones are refused") {
+  CHECK(agent_config(parse({"--log-std-min", "-5"}), 17, 6).log_std_min == -5);
+  CHECK(agent_config(parse({}), 17, 6).log_std_min == -20);  // SB3's, every earlier run's
+  const std::string range = "--log-std-min: must be in [-20, --log-std-max)";
+  CHECK(error_of({"--log-std-min", "-21"}) == range);
+  CHECK(error_of({"--log-std-min", "0", "--log-std-max", "0"}) == range);
+  CHECK(error_of({"--log-std-min", "2"}) == range);  // the default top
+  CHECK(error_of({"--log-std-min", "-5", "--log-std-bound", "tanh"}) ==
+        "--log-std-min: sets the clamp's floor; --log-std-bound tanh's range starts at -5");
+  TrainConfig back, old;
+  apply_config_json(config_json(parse({"--log-std-min", "-5"})), "run", back);
+  CHECK(back.log_std_min == -5);
+  apply_config_json(R"({"settings": {"algo": "mdpo"}})", "old run", old);
+  CHECK(old.log_std_min == -20);
+}
+
 TEST_CASE("config: every bad flag or value is one clear line") {
   CHECK(error_of({"--gama", "0.9"}) == "unknown flag --gama (see mdpo train --help)");
   CHECK(error_of({"--gamma", "abc"}) == "--gamma: expected a finite number, got 'abc'");

@@ -310,5 +310,50 @@ TEST_CASE("MDPO-Tsallis V target: a saturated mean explodes it, --mean-bound 9 b
   CHECK(v_target(-3, 9) != at_9);
 }
 
+// The other end (issue 31, the benchmark's Humanoid-v4 seed 0): with |mu| <= 3 and log sigma <= 0
+// the q = 2 term still grows as 1/sigma as sigma -> 0, and its first updates sat at log sigma -20,
+// the clamp's floor (a single critic loss of 2.8e17), and -14.6 at 33k (4.4e11). A draw near the
+// mean has density ~ 1/(sigma sqrt(2 pi)) per dimension: 1.9e8 at e^-20, 59 at e^-5. With
+// --log-std-min -5 the V target is the value at -5 for every log sigma below, the paper's inside.
+TEST_CASE("MDPO-Tsallis V target: a tiny sigma explodes it, --log-std-min -5 bounds it") {
+  using F = float;
+  auto v_target = [](F raw_log_std, double bottom) {
+    nn::Rng rng(5);
+    TanhGaussianPolicy<F> p(PolicyConfig{kObs, kAct, {4}, LogStdBound::kClamp, 0, 3, 0, bottom},
+                            rng);
+    nn::ParameterSet<F> ps = p.parameters();
+    ps[2].value.setZero();  // mu head weight: the mean is its bias at every state
+    ps[3].value.setConstant(F(0.5));
+    ps[4].value.setZero();  // log_std head weight
+    ps[5].value.setConstant(raw_log_std);
+    nn::MLP<F> q1{{kObs + kAct, 8, 1}, "q1", rng}, q2{{kObs + kAct, 8, 1}, "q2", rng};
+    nn::MLP<F> v{{kObs, 8, 1}, "v", rng}, v_targ{{kObs, 8, 1}, "v_target", rng};
+    Batch<F> b;
+    b.obs = ad::random_matrix(kBatch, kObs, 1).cast<F>();
+    b.actions = ad::random_matrix(kBatch, kAct, 2, -0.9, 0.9).cast<F>();
+    b.rewards = ad::random_matrix(kBatch, 1, 3).cast<F>();
+    b.next_obs = ad::random_matrix(kBatch, kObs, 4).cast<F>();
+    b.terminated = Matrix<F>::Zero(kBatch, 1);
+    Tape<F> t;
+    PolicySample<F> s =
+        p.sample(t, t.input(b.obs), t.input(Matrix<F>::Constant(kBatch, kAct, 0.145f)));
+    MdpoCoefficients<F> k;  // the preset's lambda 0.2 and q 2
+    k.tsallis_q = k.old_term_scale = 2;
+    CriticParts<F> parts;
+    mdpo_critic_loss<F>(t, b, s, {q1, q2, v, v_targ}, k, F(0.99), &parts);
+    return Matrix<F>(parts.v_target.value());
+  };
+  const Matrix<F> at_5 = v_target(-5, -20);
+  MESSAGE("V target at log sigma -5: " << at_5(0) << "; at -14.6: " << v_target(-14.6f, -20)(0)
+                                       << ", at -20: " << v_target(-20, -20)(0));
+  CHECK(at_5.allFinite());
+  CHECK(at_5.cwiseAbs().maxCoeff() < 1e2);  // 2 dimensions of l_2 below 1e2, times lambda 0.2
+  CHECK(v_target(-14.6f, -20).cwiseAbs().minCoeff() > 1e5);
+  CHECK(v_target(-20, -20).cwiseAbs().minCoeff() > 1e7);  // ~1.9e8 per dimension, times 0.2
+  for (F raw : {-5.f, -14.6f, -20.f, -100.f}) CHECK(v_target(raw, -5) == at_5);
+  CHECK(v_target(-2, -5) == v_target(-2, -20));  // inside the floor: the paper's target
+  CHECK(v_target(-2, -5) != at_5);
+}
+
 }  // namespace
 }  // namespace mdpo::rl::test

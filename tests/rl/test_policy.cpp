@@ -47,8 +47,8 @@ TEST_CASE("policy: gradients of log pi and of the action in every actor paramete
 
 // A policy whose heads output exactly the given mu and raw log_std for any state.
 Policy constant_policy(double mu, double raw_log_std, LogStdBound bound, nn::Rng& rng,
-                       double log_std_max = 2) {
-  Policy p(PolicyConfig{kObs, kAct, {4}, bound, 0, 0, log_std_max}, rng);
+                       double log_std_max = 2, double log_std_min = kClampLogStdMin) {
+  Policy p(PolicyConfig{kObs, kAct, {4}, bound, 0, 0, log_std_max, log_std_min}, rng);
   nn::ParameterSet<double> ps = p.parameters();
   ps[2].value.setZero();  // mu head weight
   ps[3].value.setConstant(mu);
@@ -151,6 +151,25 @@ TEST_CASE("policy: --log-std-max moves the top of both bounds, [-20, M] and [-5,
   CHECK(log_std(100, LogStdBound::kClamp, 2).isConstant(2));  // the default, SB3's
   CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kClamp, rng, 2.5), std::invalid_argument);
   CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kTanh, rng, -5), std::invalid_argument);
+}
+
+TEST_CASE("policy: --log-std-min moves the bottom of the clamp, [m, M], not tanh's -5") {
+  nn::Rng rng(2);
+  Tape<double> t;
+  V obs = t.input(ad::random_matrix(kBatch, kObs, 4));
+  auto log_std = [&](double raw, double bottom) {
+    return constant_policy(0, raw, LogStdBound::kClamp, rng, 0, bottom)
+        .dist(t, obs)
+        .log_std.value();
+  };
+  CHECK(log_std(-100, -5).isConstant(-5));
+  CHECK(log_std(-14.6, -5).isConstant(-5));   // Humanoid's smallest log sigma at 33k (issue 31)
+  CHECK(log_std(-4.5, -5).isConstant(-4.5));  // inside: unchanged
+  CHECK(log_std(100, -5).isConstant(0));
+  CHECK(log_std(-100, -20).isConstant(-20));  // the default, SB3's
+  CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kClamp, rng, 0, 0), std::invalid_argument);
+  CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kClamp, rng, 0, -21), std::invalid_argument);
+  CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kTanh, rng, 0, -6), std::invalid_argument);
 }
 
 TEST_CASE("policy: action scaling round-trips for +-1, +-0.4 and [-3, 3] bounds") {
