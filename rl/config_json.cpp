@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "mdpo_git_commit.hpp"  // generated at every build: MDPO_GIT_COMMIT
 #include "rl/config.hpp"
 #include "rl/config_table.hpp"
 

@@ -54,6 +54,9 @@ add_test(NAME "policies: every shipped policy (examples/policies) returns what i
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_policies.sh $<TARGET_FILE:mdpo>)
 add_test(NAME "policies: scripts/ship-policy adds or replaces a shipped policy and its table row"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_ship_policy.sh $<TARGET_FILE:mdpo>)
+add_test(NAME "mdpo: config.json's git_commit is the build's (read at build time, -dirty where edited)"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_git_commit.sh $<TARGET_FILE:mdpo>
+          ${PROJECT_BINARY_DIR}/rl/generated/mdpo_git_commit.hpp)
 add_test(NAME "mdpo: one writer per run folder (a second train beside a live run exits 2)"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rl/test_lock.sh $<TARGET_FILE:mdpo>)
 add_test(NAME "robustness: kills, signals, damaged and crafted files, bad input (scripts/robustness --quick)"

@@ -55,6 +55,10 @@ ls "$work/results/runs"/*/checkpoint.bin > /dev/null 2>&1 && fail "a checkpoint 
 # the test's binary was built at is an earlier pin).
 made_by=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['mdpo']['git_commit'])" \
   "$work/results/runs/sac__InvertedPendulum-v4__seed0/config.json")
+if [[ $made_by == *-dirty ]]; then  # built from an edited checkout: no commit's; take it as HEAD's
+  sed -i "s/\"$made_by\"/\"${made_by%-dirty}\"/" "$work/results/runs"/*/config.json
+  made_by=${made_by%-dirty}
+fi
 full=$(git -C "$root" rev-parse "$made_by" 2> /dev/null) || fail "the binary's commit $made_by is not in the repository"
 sed -i "s/\"commit\": \"[0-9a-f]*\"/\"commit\": \"$(printf '%040d' 7)\", \"same_as\": [\"$full\"]/" "$exp"
 rm -rf "$MDPO_EXPERIMENTS"
