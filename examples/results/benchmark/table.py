@@ -232,7 +232,8 @@ def main():
             print("\n".join(lines) + "\n")
     if unfixed:
         print("† The paper sweep's MDPO-Tsallis (`../paper_1m`), without issue 31's bounds "
-              "(`--log-std-max 0 --mean-bound 3`); the benchmark's MDPO-Tsallis runs have them.\n")
+              "(`--log-std-max 0 --mean-bound 3 --log-std-min -5`); the benchmark's MDPO-Tsallis "
+              "runs have them.\n")
     print(claims(runs, unfixed))
     print(costs(cpu), end="")
 
