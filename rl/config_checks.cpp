@@ -154,8 +154,9 @@ void finalize(TrainConfig& c) {
   require(c.log_std_max > -5 && c.log_std_max <= 2, "--log-std-max: must be in (-5, 2]");
   require(c.log_std_min >= -20 && c.log_std_min < c.log_std_max,
           "--log-std-min: must be in [-20, --log-std-max)");
-  require(c.log_std_bound == LogStdBound::kClamp || c.log_std_min == -20,
-          "--log-std-min: sets the clamp's floor; --log-std-bound tanh's range starts at -5");
+  require(log_std_min_fits(c.log_std_bound, c.log_std_min),
+          "--log-std-min: sets the clamp's floor; --log-std-bound tanh's range starts at -5 "
+          "(give -5 or leave it out)");
   require(c.tsallis_estimator == TsallisEstimator::kSample ||
               (c.bregman == Bregman::kTsallis && c.tsallis_q == 2 && c.squash_eps == 0),
           "--tsallis-estimator exact: needs --bregman tsallis --tsallis-q 2 and --squash-eps 0 "

@@ -22,7 +22,7 @@ TanhGaussianPolicy<T>::TanhGaussianPolicy(const PolicyConfig& config, nn::Rng& r
   if (!(config.log_std_min >= kClampLogStdMin && config.log_std_min < config.log_std_max)) {
     throw std::invalid_argument(name + ": log_std_min must be in [-20, log_std_max)");
   }
-  if (config.log_std_bound == LogStdBound::kTanh && config.log_std_min != kClampLogStdMin) {
+  if (!log_std_min_fits(config.log_std_bound, config.log_std_min)) {
     throw std::invalid_argument(name + ": log_std_min is the clamp's; tanh's range starts at -5");
   }
   std::vector<Index> sizes = {config.obs_dim};

@@ -29,6 +29,13 @@ enum class LogStdBound {
 // 2 by default).
 inline constexpr double kClampLogStdMin = -20, kTanhLogStdMin = -5;
 
+// Whether a log_std_min goes with the bound: any with the clamp; with tanh, whose range starts
+// at -5, only -5 or the default (so that a config with the clamp's floor -5 composes with it).
+inline bool log_std_min_fits(LogStdBound bound, double log_std_min) {
+  return bound == LogStdBound::kClamp || log_std_min == kClampLogStdMin ||
+         log_std_min == kTanhLogStdMin;
+}
+
 struct PolicyConfig {
   Index obs_dim = 0;
   Index act_dim = 0;

@@ -269,8 +269,7 @@ void read_policy_meta(const nn::TensorArchive& a, PolicyConfig& pc, std::string&
   optional_meta_number(a, "meta.mean_bound", 0, 100, pc.mean_bound);
   optional_meta_number(a, "meta.log_std_max", kTanhLogStdMin, 2, pc.log_std_max);
   optional_meta_number(a, "meta.log_std_min", kClampLogStdMin, 2, pc.log_std_min);
-  if (pc.log_std_min >= pc.log_std_max ||
-      (pc.log_std_bound == LogStdBound::kTanh && pc.log_std_min != kClampLogStdMin)) {
+  if (pc.log_std_min >= pc.log_std_max || !log_std_min_fits(pc.log_std_bound, pc.log_std_min)) {
     throw nn::FormatError("policy: meta.log_std_min " + num(pc.log_std_min) +
                           " does not fit its range (log_std_max " + num(pc.log_std_max) + ", " +
                           name_of(pc.log_std_bound) + ")");

@@ -207,8 +207,13 @@ TEST_CASE("config: --log-std-min reaches the agent and config.json, bad ones are
   CHECK(error_of({"--log-std-min", "-21"}) == range);
   CHECK(error_of({"--log-std-min", "0", "--log-std-max", "0"}) == range);
   CHECK(error_of({"--log-std-min", "2"}) == range);  // the default top
-  CHECK(error_of({"--log-std-min", "-5", "--log-std-bound", "tanh"}) ==
-        "--log-std-min: sets the clamp's floor; --log-std-bound tanh's range starts at -5");
+  CHECK(error_of({"--log-std-min", "-6", "--log-std-bound", "tanh"}) ==
+        "--log-std-min: sets the clamp's floor; --log-std-bound tanh's range starts at -5 "
+        "(give -5 or leave it out)");
+  // tanh's own floor composes (the MDPO-Tsallis preset with --log-std-bound tanh)
+  CHECK(
+      agent_config(parse({"--log-std-min", "-5", "--log-std-bound", "tanh"}), 17, 6).log_std_min ==
+      -5);
   TrainConfig back, old;
   apply_config_json(config_json(parse({"--log-std-min", "-5"})), "run", back);
   CHECK(back.log_std_min == -5);

@@ -170,6 +170,10 @@ TEST_CASE("policy: --log-std-min moves the bottom of the clamp, [m, M], not tanh
   CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kClamp, rng, 0, 0), std::invalid_argument);
   CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kClamp, rng, 0, -21), std::invalid_argument);
   CHECK_THROWS_AS(constant_policy(0, 0, LogStdBound::kTanh, rng, 0, -6), std::invalid_argument);
+  CHECK(constant_policy(0, -100, LogStdBound::kTanh, rng, 0, -5)  // tanh's own floor: the same
+            .dist(t, obs)
+            .log_std.value()
+            .isConstant(-5));
 }
 
 TEST_CASE("policy: action scaling round-trips for +-1, +-0.4 and [-3, 3] bounds") {
