@@ -87,9 +87,14 @@ E one_of(const char* flag, const std::string& v, const Named<E> (&names)[N]) {
   bad_value(flag, "one of " + list, v);
 }
 
-// The shortest decimal form that reads back as the same double.
+// The shortest decimal form that reads back as the same double; a whole number as one (-20, not
+// the equally short -2e+01).
 std::string fmt(double v) {
   char buf[32];
+  if (v == std::trunc(v) && std::abs(v) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+  }
   for (int p = 1; p <= 17; ++p) {
     std::snprintf(buf, sizeof buf, "%.*g", p, v);
     if (std::strtod(buf, nullptr) == v) break;

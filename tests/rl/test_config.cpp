@@ -311,6 +311,8 @@ TEST_CASE("config: config.json round-trips through --config, and --help lists ev
     CHECK_MESSAGE(help.find(flag) != std::string::npos, flag);
   }
   CHECK(help.find("(default: 0.99)") != std::string::npos);
+  CHECK(help.find("(default: -20)") != std::string::npos);  // a whole number as one, not -2e+01
+  CHECK(help.find("e+0") == std::string::npos);
 }
 
 TEST_CASE("config: warnings for runs that learn nothing or can diverge") {
