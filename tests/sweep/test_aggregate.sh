@@ -101,6 +101,22 @@ for df, q in [(1, 12.7062), (4, 2.7764), (10, 2.2281), (30, 2.0423)]:
     assert abs(student_t_quantile(0.975, df) - q) < 5e-5, (df, student_t_quantile(0.975, df))
 EOF
 
+# --with OTHER:ALGOS: another results folder's runs of those algorithms, each a group named after
+# the folder, tested against this folder's groups; its other algorithms are left out.
+mkdir -p "$work/paper/runs"
+for s in 0 1; do
+  cp -r "$work/runs/sac__Hopper-v4__seed$s" "$work/paper/runs/"
+  cp -r "$work/runs/mdpo__Hopper-v4__seed$s" "$work/paper/runs/"
+done
+"$root/scripts/aggregate" "$work" --out "$work/fig2" --with "$work/paper:sac" > "$work/log2" ||
+  fail "aggregate --with: $(tail -1 "$work/log2")"
+grep -q "^| sac (paper) | Hopper-v4 | 2 | 400.0 ± 196.0 (n=2) |" "$work/fig2/results.md" ||
+  fail "--with: no 'sac (paper)' group: $(grep '^| sac' "$work/fig2/results.md")"
+grep -q "^| mdpo (paper) " "$work/fig2/results.md" && fail "--with sac also took mdpo"
+grep -q "^| Hopper-v4 | mdpo | sac (paper) | 3,000,000 | last evaluation | 2, 2 | -200.0 |" \
+  "$work/fig2/results.md" || fail "--with: no pair against the other folder's group"
+[[ -s $work/fig2/returns.png ]] || fail "--with: no figure"
+
 # A run's file cut short or not a number: one line naming the file and line, exit status 2.
 expect_error() {  # eval.csv content, expected message
   rm -rf "$work/bad" && mkdir -p "$work/bad/runs/sac__Hopper-v4__seed0"
