@@ -233,7 +233,8 @@ def main():
     if unfixed:
         print("† The paper sweep's MDPO-Tsallis (`../paper_1m`), without issue 31's bounds "
               "(`--log-std-max 0 --mean-bound 3 --log-std-min -5`); the benchmark's MDPO-Tsallis "
-              "runs have them.\n")
+              "runs have them. On Walker2d with them, `../tsallis_bounded_3` has 5 seeds to 300k: "
+              "1274 ± 820 at 300k, 1117 by the last 10 (the floor never binds there).\n")
     print(claims(runs, unfixed))
     print(costs(cpu), end="")
 
