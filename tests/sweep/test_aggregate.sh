@@ -117,6 +117,19 @@ grep -q "^| Hopper-v4 | mdpo | sac (paper) | 3,000,000 | last evaluation | 2, 2 
   "$work/fig2/results.md" || fail "--with: no pair against the other folder's group"
 [[ -s $work/fig2/returns.png ]] || fail "--with: no figure"
 
+# --until: a stage's view counts a divergence only if it came by then (the failed line's step).
+failed=$work/runs/sac__Hopper-v4__seed2/failed
+cp "$failed" "$work/failed.kept"
+echo "mdpo: step 2000000: the critic loss is infinite; stopped (the last checkpoint is intact)" > "$failed"
+"$root/scripts/aggregate" "$work" --out "$work/fig3" --until 1500000 > "$work/log3" ||
+  fail "aggregate --until: $(tail -1 "$work/log3")"
+grep -q "^| sac | 1 | 3 | 0 | 0 of 3 | 0 |$" "$work/fig3/results.md" ||
+  fail "--until: a later divergence counted: $(grep -A4 '^## Divergences' "$work/fig3/results.md")"
+"$root/scripts/aggregate" "$work" --out "$work/fig3" --until 2000000 > "$work/log3"
+grep -q "^| sac | 1 | 3 | 1 | 0 of 3 | 0 |$" "$work/fig3/results.md" ||
+  fail "--until: a divergence at the stage's step not counted"
+mv "$work/failed.kept" "$failed"
+
 # A run's file cut short or not a number: one line naming the file and line, exit status 2.
 expect_error() {  # eval.csv content, expected message
   rm -rf "$work/bad" && mkdir -p "$work/bad/runs/sac__Hopper-v4__seed0"
