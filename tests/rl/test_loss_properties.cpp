@@ -265,6 +265,35 @@ TEST_CASE("MDPO critic loss: reusing the policy loss's Q1(s, a~) changes nothing
   }
 }
 
+// MDPO-Tsallis's V target (the preset's lambda 0.2, q 2, float) on a fixed batch, for a policy of
+// config c whose heads output mu and the raw log_std at every state, with one draw eps 0.145.
+Matrix<float> tsallis_v_target(const PolicyConfig& c, float mu, float raw_log_std) {
+  using F = float;
+  nn::Rng rng(5);
+  TanhGaussianPolicy<F> p(c, rng);
+  nn::ParameterSet<F> ps = p.parameters();
+  ps[2].value.setZero();  // mu head weight: the mean is its bias at every state
+  ps[3].value.setConstant(mu);
+  ps[4].value.setZero();  // log_std head weight
+  ps[5].value.setConstant(raw_log_std);
+  nn::MLP<F> q1{{kObs + kAct, 8, 1}, "q1", rng}, q2{{kObs + kAct, 8, 1}, "q2", rng};
+  nn::MLP<F> v{{kObs, 8, 1}, "v", rng}, v_targ{{kObs, 8, 1}, "v_target", rng};
+  Batch<F> b;
+  b.obs = ad::random_matrix(kBatch, kObs, 1).cast<F>();
+  b.actions = ad::random_matrix(kBatch, kAct, 2, -0.9, 0.9).cast<F>();
+  b.rewards = ad::random_matrix(kBatch, 1, 3).cast<F>();
+  b.next_obs = ad::random_matrix(kBatch, kObs, 4).cast<F>();
+  b.terminated = Matrix<F>::Zero(kBatch, 1);
+  Tape<F> t;
+  PolicySample<F> s =
+      p.sample(t, t.input(b.obs), t.input(Matrix<F>::Constant(kBatch, kAct, 0.145f)));
+  MdpoCoefficients<F> k;
+  k.tsallis_q = k.old_term_scale = 2;
+  CriticParts<F> parts;
+  mdpo_critic_loss<F>(t, b, s, {q1, q2, v, v_targ}, k, F(0.99), &parts);
+  return parts.v_target.value();
+}
+
 // Issue 31's failing case in the training type: a batch whose policy means saturate, as the
 // paper sweep's MDPO-Tsallis seed 0 had at 768,030 (mu -10.54) and past it (-12.26 at 818,572,
 // then non-finite at 820,173). At q = 2 the V target's lambda l_2 grows as cosh^2 u ~ e^(2|mu|)
@@ -273,29 +302,8 @@ TEST_CASE("MDPO critic loss: reusing the policy loss's Q1(s, a~) changes nothing
 TEST_CASE("MDPO-Tsallis V target: a saturated mean explodes it, --mean-bound 9 bounds it") {
   using F = float;
   auto v_target = [](F mu, double bound) {
-    nn::Rng rng(5);
-    TanhGaussianPolicy<F> p(PolicyConfig{kObs, kAct, {4}, LogStdBound::kClamp, 0, bound}, rng);
-    nn::ParameterSet<F> ps = p.parameters();
-    ps[2].value.setZero();  // mu head weight: the mean is its bias at every state
-    ps[3].value.setConstant(mu);
-    ps[4].value.setZero();  // log_std head weight
-    ps[5].value.setConstant(std::log(F(0.92)));
-    nn::MLP<F> q1{{kObs + kAct, 8, 1}, "q1", rng}, q2{{kObs + kAct, 8, 1}, "q2", rng};
-    nn::MLP<F> v{{kObs, 8, 1}, "v", rng}, v_targ{{kObs, 8, 1}, "v_target", rng};
-    Batch<F> b;
-    b.obs = ad::random_matrix(kBatch, kObs, 1).cast<F>();
-    b.actions = ad::random_matrix(kBatch, kAct, 2, -0.9, 0.9).cast<F>();
-    b.rewards = ad::random_matrix(kBatch, 1, 3).cast<F>();
-    b.next_obs = ad::random_matrix(kBatch, kObs, 4).cast<F>();
-    b.terminated = Matrix<F>::Zero(kBatch, 1);
-    Tape<F> t;
-    PolicySample<F> s =
-        p.sample(t, t.input(b.obs), t.input(Matrix<F>::Constant(kBatch, kAct, 0.145f)));
-    MdpoCoefficients<F> k;  // the preset's lambda 0.2 and q 2
-    k.tsallis_q = k.old_term_scale = 2;
-    CriticParts<F> parts;
-    mdpo_critic_loss<F>(t, b, s, {q1, q2, v, v_targ}, k, F(0.99), &parts);
-    return Matrix<F>(parts.v_target.value());
+    return tsallis_v_target(PolicyConfig{kObs, kAct, {4}, LogStdBound::kClamp, 0, bound}, mu,
+                            std::log(F(0.92)));
   };
   const Matrix<F> at_9 = v_target(-9, 0);
   MESSAGE("V target at mu -9: " << at_9(0) << "; unbounded at -10.54: " << v_target(-10.54f, 0)(0)
@@ -318,30 +326,8 @@ TEST_CASE("MDPO-Tsallis V target: a saturated mean explodes it, --mean-bound 9 b
 TEST_CASE("MDPO-Tsallis V target: a tiny sigma explodes it, --log-std-min -5 bounds it") {
   using F = float;
   auto v_target = [](F raw_log_std, double bottom) {
-    nn::Rng rng(5);
-    TanhGaussianPolicy<F> p(PolicyConfig{kObs, kAct, {4}, LogStdBound::kClamp, 0, 3, 0, bottom},
-                            rng);
-    nn::ParameterSet<F> ps = p.parameters();
-    ps[2].value.setZero();  // mu head weight: the mean is its bias at every state
-    ps[3].value.setConstant(F(0.5));
-    ps[4].value.setZero();  // log_std head weight
-    ps[5].value.setConstant(raw_log_std);
-    nn::MLP<F> q1{{kObs + kAct, 8, 1}, "q1", rng}, q2{{kObs + kAct, 8, 1}, "q2", rng};
-    nn::MLP<F> v{{kObs, 8, 1}, "v", rng}, v_targ{{kObs, 8, 1}, "v_target", rng};
-    Batch<F> b;
-    b.obs = ad::random_matrix(kBatch, kObs, 1).cast<F>();
-    b.actions = ad::random_matrix(kBatch, kAct, 2, -0.9, 0.9).cast<F>();
-    b.rewards = ad::random_matrix(kBatch, 1, 3).cast<F>();
-    b.next_obs = ad::random_matrix(kBatch, kObs, 4).cast<F>();
-    b.terminated = Matrix<F>::Zero(kBatch, 1);
-    Tape<F> t;
-    PolicySample<F> s =
-        p.sample(t, t.input(b.obs), t.input(Matrix<F>::Constant(kBatch, kAct, 0.145f)));
-    MdpoCoefficients<F> k;  // the preset's lambda 0.2 and q 2
-    k.tsallis_q = k.old_term_scale = 2;
-    CriticParts<F> parts;
-    mdpo_critic_loss<F>(t, b, s, {q1, q2, v, v_targ}, k, F(0.99), &parts);
-    return Matrix<F>(parts.v_target.value());
+    return tsallis_v_target(PolicyConfig{kObs, kAct, {4}, LogStdBound::kClamp, 0, 3, 0, bottom},
+                            0.5f, raw_log_std);
   };
   const Matrix<F> at_5 = v_target(-5, -20);
   MESSAGE("V target at log sigma -5: " << at_5(0) << "; at -14.6: " << v_target(-14.6f, -20)(0)
