@@ -43,6 +43,8 @@ add_executable(rl_tests
   rl/test_config.cpp
   rl/test_replay.cpp
   rl/test_train.cpp
+  rl/test_train_resume.cpp
+  rl/test_learning.cpp
   rl/test_train_hooks.cpp
   rl/test_policy_file.cpp
 )
