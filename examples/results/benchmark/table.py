@@ -15,7 +15,6 @@ task at the largest budget both algorithms reached (Welch's interval and the exa
 test on each run's last-10 mean), counted over tasks; then each task's cost from cpu.csv.
 """
 import argparse
-import csv
 import json
 import os
 import re
@@ -25,6 +24,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "scripts"))
 import stats  # noqa: E402  (scripts/stats.py: the statistics of aggregate's tables)
+import sweep_runs  # noqa: E402  (scripts/sweep_runs.py: reads run folders as aggregate does)
 
 ALGOS = [("sac", "SAC"), ("mdpo-kl", "MDPO-KL"), ("mdpo-tsallis", "MDPO-Tsallis"),
          ("mdpo-auto", "MDPO-Auto")]
@@ -48,7 +48,9 @@ def fail(msg):
 
 def load(folders):
     """{(algo, env): [[(step, return), ...] per run]}, the runs that came from paper_1m, and
-    {(algo, env): [(env steps, CPU seconds) per run with a cpu.csv]}."""
+    {(algo, env): [(env steps, CPU seconds) per run with a cpu.csv]}: the env steps of cpu.csv's
+    processes from the step each started at (a resumed process repeats the steps since the
+    checkpoint, which counts as cost)."""
     runs, unfixed, cpu = {}, set(), {}
     for folder in folders:
         if not os.path.isdir(folder):
@@ -57,33 +59,17 @@ def load(folders):
             m = RUN.fullmatch(name)
             if not m or m.group(1) not in dict(ALGOS):
                 continue
-            try:
-                with open(os.path.join(folder, name, "eval.csv")) as f:
-                    rows = [(int(r["env_step"]), float(r["return_mean"])) for r in csv.DictReader(f)]
-            except (OSError, KeyError, ValueError) as e:
-                fail(f"{folder}/{name}/eval.csv: {e}")
-            runs.setdefault((m.group(1), m.group(2)), []).append(rows)
-            cost = load_cpu(os.path.join(folder, name, "cpu.csv"))
+            path = os.path.join(folder, name)
+            rows = sweep_runs.read_csv(os.path.join(path, "eval.csv"), ("env_step",),
+                                       ("return_mean",))
+            runs.setdefault((m.group(1), m.group(2)), []).append(
+                [(r["env_step"], r["return_mean"]) for r in rows])
+            cost = sweep_runs.load_cpu(os.path.join(path, "cpu.csv"), lambda step: True)
             if cost:
-                cpu.setdefault((m.group(1), m.group(2)), []).append(cost)
+                cpu.setdefault((m.group(1), m.group(2)), []).append(cost[1:])
             if "paper_1m" in folder and m.group(1) == "mdpo-tsallis":
                 unfixed.add((m.group(1), m.group(2)))
     return runs, unfixed, cpu
-
-
-def load_cpu(path):
-    """A run's env steps and CPU seconds over its processes (cpu.csv: one row per process, from
-    the step it started at; a resumed process repeats the steps since the checkpoint, which
-    counts as cost), or None without the file."""
-    if not os.path.exists(path):
-        return None
-    try:
-        with open(path) as f:
-            rows = [(int(r["start_step"]), int(r["end_step"]), float(r["cpu_s"]))
-                    for r in csv.DictReader(f)]
-    except (OSError, KeyError, ValueError) as e:
-        fail(f"{path}: {e}")
-    return sum(e - s for s, e, _ in rows), sum(c for _, _, c in rows)
 
 
 def last10(run, budget):
@@ -199,7 +185,10 @@ def main():
                    default=[os.path.join(HERE, "runs"), os.path.join(HERE, "..", "paper_1m", "runs")])
     p.add_argument("--anchors", default=os.path.join(HERE, "anchors.json"))
     a = p.parse_args()
-    runs, unfixed, cpu = load(a.runs)
+    try:
+        runs, unfixed, cpu = load(a.runs)
+    except sweep_runs.BadRunFile as e:
+        fail(str(e))
     try:
         with open(a.anchors) as f:
             doc = json.load(f)
