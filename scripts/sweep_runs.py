@@ -94,8 +94,8 @@ def load(sweep_dir, until, also=()):
                                         optional=("lambda", "alpha", "time_s", "critic_loss",
                                                   "critic_loss_max"))
                     if keep(r["env_step"])]
-            spike = largest_critic_loss(rows)
-            spikes = spike_windows(rows)
+            spike = {after: largest_critic_loss(rows, after) for after in SPIKES_AFTER}
+            spikes = {after: spike_windows(rows, after) for after in SPIKES_AFTER}
             # MDPO's or SAC's; the first rows, logged before the first update, have neither
             col = "lambda" if any(r["lambda"] is not None for r in rows) else "alpha"
             coef = [(r["env_step"], r[col]) for r in rows if r[col] is not None]
@@ -109,14 +109,18 @@ def load(sweep_dir, until, also=()):
     return groups
 
 
-SPIKE_AFTER = 100_000  # the first updates' transient (issue 31) is not counted
+SPIKE_AFTER = 100_000  # issue 31's count: the first updates' transient is not counted
+# Also counted from 20k, 10,000 updates into a run learning from 10k: the initial policy's
+# transient is over by then (MDPO-Tsallis Humanoid: 3.4e5 at 11k, below 1e4 from 12k), and a run
+# whose budget is 100k (the pendulums, Reacher) has windows to count.
+SPIKES_AFTER = (20_000, SPIKE_AFTER)
 
 
-def largest_critic_loss(rows):
-    """(the largest critic loss after SPIKE_AFTER steps, whether it is one update's) of a run's
+def largest_critic_loss(rows, after_step=SPIKE_AFTER):
+    """(the largest critic loss after after_step, whether it is one update's) of a run's
     progress rows: the window maxima where the file has them (critic_loss_max), else the window
     means, which can hide a one-update spike by a factor of the window's updates."""
-    after = [r for r in rows if r["env_step"] > SPIKE_AFTER]
+    after = [r for r in rows if r["env_step"] > after_step]
     top = [r["critic_loss_max"] for r in after if r["critic_loss_max"] is not None]
     if top:
         return max(top), True
@@ -127,12 +131,12 @@ def largest_critic_loss(rows):
 SPIKE_LEVEL = 1e4  # a critic-loss spike (issue 31): the losses of healthy runs stay below 30
 
 
-def spike_windows(rows):
-    """How many progress windows after SPIKE_AFTER had a critic loss above SPIKE_LEVEL (or not
+def spike_windows(rows, after_step=SPIKE_AFTER):
+    """How many progress windows after after_step had a critic loss above SPIKE_LEVEL (or not
     finite): by each window's largest update where the file has it, else by its mean."""
     def loss(r):
         return r["critic_loss_max"] if r.get("critic_loss_max") is not None else r["critic_loss"]
-    return sum(1 for r in rows if r["env_step"] > SPIKE_AFTER and loss(r) is not None
+    return sum(1 for r in rows if r["env_step"] > after_step and loss(r) is not None
                and not loss(r) <= SPIKE_LEVEL)
 
 

@@ -73,20 +73,20 @@ pair=$(grep "^| Hopper-v4 | mdpo | sac | 3,000,000 | mean of last 10 |" "$work/f
   fail "no pair by the last 10: $(cat "$work/fig/results.md")"
 [[ $pair == *"| 2, 2 | -156.7 | "*" (df 1.5) | 0.333 (2/6) |" ]] || fail "pair by the last 10: $pair"
 # Each run's coefficient at its end (the lambda column, though the first row has none), its
-# largest critic loss after 100k, and its CPU time: 3M steps in 5,400 s; seed 1's 2.5M in
-# 2,500 s, from 500k.
-grep -q "^| mdpo (Hopper-v4) | 0 | 50.0 | 100.0 | 3,000,000 | 100.0 | 76.7 | 100.0 (3,000,000) | 0.0500 | 5e+04 | 1.50 h | 556 |$" \
+# largest critic loss after 20k and after 100k, and its CPU time: 3M steps in 5,400 s; seed 1's
+# 2.5M in 2,500 s, from 500k.
+grep -q "^| mdpo (Hopper-v4) | 0 | 50.0 | 100.0 | 3,000,000 | 100.0 | 76.7 | 100.0 (3,000,000) | 0.0500 | 9e+21 | 5e+04 | 1.50 h | 556 |$" \
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
-grep -q "^| mdpo (Hopper-v4) | 1 | 50.0 | 300.0 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 | 700 (window mean) | 0.69 h (from step 500,000) | 1000 |$" \
+grep -q "^| mdpo (Hopper-v4) | 1 | 50.0 | 300.0 | 3,000,000 | 300.0 | 143.3 | 300.0 (3,000,000) | 0.0500 | 700 (window mean) | 700 (window mean) | 0.69 h (from step 500,000) | 1000 |$" \
   "$work/fig/results.md" || fail "per run: $(grep '^| mdpo (' "$work/fig/results.md")"
 grep -q "^In CPU time (3 runs' cpu.csv): 5,500,000 env steps in 2.2 h, 696 env steps per CPU second.$" \
   "$work/fig/results.md" || fail "CPU time: $(grep '^In CPU' "$work/fig/results.md")"
-# Divergences and spikes per algorithm: mdpo seed 0's 5e4 window at 2M is one (its 9e21 at 50k
-# is before 100k), seed 1's window means stay below 1e4; sac seed 2 diverged, seed 1's failure
-# was a full disk, and sac's progress rows have no critic loss.
-grep -q "^| mdpo | 1 | 2 | 0 | 1 of 2 | 1 |$" "$work/fig/results.md" ||
+# Divergences and spikes per algorithm: mdpo seed 0's 9e21 at 50k and 5e4 at 2M are two after
+# 20k, and the second is the one after 100k; seed 1's window means stay below 1e4; sac seed 2
+# diverged, seed 1's failure was a full disk, and sac's progress rows have no critic loss.
+grep -q "^| mdpo | 1 | 2 | 0 | 1 of 2 | 2 | 1 of 2 | 1 |$" "$work/fig/results.md" ||
   fail "stability: $(grep -A4 '^## Divergences' "$work/fig/results.md")"
-grep -q "^| sac | 1 | 3 | 1 | 0 of 3 | 0 |$" "$work/fig/results.md" ||
+grep -q "^| sac | 1 | 3 | 1 | 0 of 3 | 0 | 0 of 3 | 0 |$" "$work/fig/results.md" ||
   fail "stability: $(grep -A4 '^## Divergences' "$work/fig/results.md")"
 # Its header and separator have as many columns as its rows.
 awk -F'|' '/^## Runs/ { on = 1 } on && /^\|/ { n[NF]++ } END { exit length(n) != 1 }' \
@@ -123,10 +123,10 @@ cp "$failed" "$work/failed.kept"
 echo "mdpo: step 2000000: the critic loss is infinite; stopped (the last checkpoint is intact)" > "$failed"
 "$root/scripts/aggregate" "$work" --out "$work/fig3" --until 1500000 > "$work/log3" ||
   fail "aggregate --until: $(tail -1 "$work/log3")"
-grep -q "^| sac | 1 | 3 | 0 | 0 of 3 | 0 |$" "$work/fig3/results.md" ||
+grep -q "^| sac | 1 | 3 | 0 | 0 of 3 | 0 | 0 of 3 | 0 |$" "$work/fig3/results.md" ||
   fail "--until: a later divergence counted: $(grep -A4 '^## Divergences' "$work/fig3/results.md")"
 "$root/scripts/aggregate" "$work" --out "$work/fig3" --until 2000000 > "$work/log3"
-grep -q "^| sac | 1 | 3 | 1 | 0 of 3 | 0 |$" "$work/fig3/results.md" ||
+grep -q "^| sac | 1 | 3 | 1 | 0 of 3 | 0 | 0 of 3 | 0 |$" "$work/fig3/results.md" ||
   fail "--until: a divergence at the stage's step not counted"
 mv "$work/failed.kept" "$failed"
 
