@@ -24,10 +24,11 @@ struct AgentConfig {
   double coef_init = 1.0;  // its initial (or fixed) value
   CoefLossForm coef_loss_form = CoefLossForm::kLog;
   // MDPO only
-  double bregman_step = 0.4;       // c = 1/t_k
-  double tsallis_q = 1.0;          // q of the q-logarithm
-  double old_term_scale = 1.0;     // factor on the old-policy term (q; 2 in the released preset)
-  int old_policy_interval = 1000;  // m: gradient steps between refreshes of pi_k
+  double bregman_step = 0.4;          // c = 1/t_k
+  bool step_at_least_lambda = false;  // c_k = max(c, lambda) (MdpoCoefficients)
+  double tsallis_q = 1.0;             // q of the q-logarithm
+  double old_term_scale = 1.0;        // factor on the old-policy term (q; 2 in the released preset)
+  int old_policy_interval = 1000;     // m: gradient steps between refreshes of pi_k
   double policy_reg = 1e-3;
   LogType log_type = LogType::kQLog;  // l_q's floor (plain log in the released preset)
   TsallisEstimator tsallis_estimator = TsallisEstimator::kSample;

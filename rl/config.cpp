@@ -165,6 +165,11 @@ const std::vector<Flag>& flags() {
       MDPO_NUM(tsallis_q, "tsallis-q",
                "q of the Tsallis q-logarithm, in [1, 2] (with --bregman tsallis)"),
       MDPO_NUM(bregman_step, "bregman-step", "Bregman step size c = 1/t_k"),
+      MDPO_ENUM(step_at_least_lambda, "bregman-step-at-least-lambda",
+                "true: each update's c is max(--bregman-step, lambda), the largest step t_k = "
+                "1/c with t_k lambda <= 1, under which the mirror-descent step contracts (a "
+                "lambda above 2c makes it diverge: examples/results/auto_step_bound); false: c",
+                kBools),
       MDPO_INT(old_policy_interval, "old-policy-interval",
                "m: gradient steps between copies of pi into pi_k"),
       MDPO_ENUM(log_type, "log-type",

@@ -49,6 +49,7 @@ struct TrainConfig {
   Bregman bregman = Bregman::kKl;
   double tsallis_q = 2.0;                   // q with --bregman tsallis
   double bregman_step = 0.4;                // c = 1/t_k
+  bool step_at_least_lambda = false;        // c_k = max(c, lambda): t_k lambda <= 1
   std::int64_t old_policy_interval = 1000;  // m
   double policy_reg = 1e-3;  // MDPO: weight of mean(mu^2) + mean(log_std^2) (the released code's)
   Preset preset = Preset::kNone;

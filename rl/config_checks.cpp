@@ -62,7 +62,7 @@ std::vector<std::string> warnings(const TrainConfig& c) {
   // Once lambda > c, with pi_k held (m > 1), the policy loss c l(a~; theta) + q (lambda - c)
   // l(a~; theta_k) rewards actions in pi_k's tails: without bound for the plain log, up to the
   // floor (density 1e-6 per dimension) for the q-log.
-  if (c.algo != Algo::kSac && c.old_policy_interval > 1) {
+  if (c.algo != Algo::kSac && c.old_policy_interval > 1 && !c.step_at_least_lambda) {
     const double lambda0 = initial_coef(c);
     if (lambda0 > c.bregman_step)
       w.push_back("--lambda " + fmt(lambda0) + " is above --bregman-step " + fmt(c.bregman_step) +
@@ -138,14 +138,15 @@ void finalize(TrainConfig& c) {
   require(sac || c.alpha == defaults.alpha, "--alpha: is SAC's coefficient; MDPO's is --lambda");
   require(sac || c.bregman == Bregman::kTsallis || c.tsallis_q == defaults.tsallis_q,
           "--tsallis-q: needs --bregman tsallis (kl is q = 1)");
-  require(
-      !sac || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
-               c.bregman_step == defaults.bregman_step &&
-               c.old_policy_interval == defaults.old_policy_interval &&
-               c.policy_reg == defaults.policy_reg && c.log_type == defaults.log_type &&
-               c.old_term_scale == defaults.old_term_scale),
-      "--bregman, --tsallis-q, --bregman-step, --old-policy-interval, --policy-reg, --log-type, "
-      "--old-term-scale: MDPO's settings, not SAC's");
+  require(!sac || (c.bregman == defaults.bregman && c.tsallis_q == defaults.tsallis_q &&
+                   c.bregman_step == defaults.bregman_step &&
+                   c.step_at_least_lambda == defaults.step_at_least_lambda &&
+                   c.old_policy_interval == defaults.old_policy_interval &&
+                   c.policy_reg == defaults.policy_reg && c.log_type == defaults.log_type &&
+                   c.old_term_scale == defaults.old_term_scale),
+          "--bregman, --tsallis-q, --bregman-step, --bregman-step-at-least-lambda, "
+          "--old-policy-interval, --policy-reg, --log-type, --old-term-scale: MDPO's settings, not "
+          "SAC's");
   require(c.log_type == LogType::kQLog || c.bregman == Bregman::kKl,
           "--log-type log: is the plain log-density, for --bregman kl only (tsallis needs q-log)");
   require(c.policy_reg >= 0, "--policy-reg: must not be negative");
@@ -209,6 +210,7 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   a.coef_init = initial_coef(c);
   a.coef_loss_form = c.coef_loss;
   a.bregman_step = c.bregman_step;
+  a.step_at_least_lambda = c.step_at_least_lambda;
   a.policy_reg = c.policy_reg;
   a.log_type = c.log_type;
   a.tsallis_estimator = c.tsallis_estimator;

@@ -1,5 +1,6 @@
 #include "rl/losses.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -121,10 +122,15 @@ Var<T> q_log(Var<T> log_prob_dims, T tsallis_q, LogType type) {
 }
 
 template <class T>
+T bregman_coefficient(const MdpoCoefficients<T>& k) {
+  return k.step_at_least_lambda ? std::max(k.bregman_step, k.lambda_) : k.bregman_step;
+}
+
+template <class T>
 Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& s, const PolicyDist<T>& old,
                         nn::MLP<T>& q1, const MdpoCoefficients<T>& k, Var<T>* q1_at_sample) {
-  const T c = k.bregman_step;
-  Var<T> lq, lq_old;  // l_q(a~|s; theta), l_q(a~|s; theta_k)
+  const T c = bregman_coefficient(k);  // 1/t_k
+  Var<T> lq, lq_old;                   // l_q(a~|s; theta), l_q(a~|s; theta_k)
   if (exact_l2(k, s.dist)) {
     lq = expected_l2(s.dist);  // E_a~[l_2(a~|s; theta)], the same term's expectation
     lq_old = expected_l2_cross(s.dist, old);
@@ -181,6 +187,7 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
                                  nn::MLP<T>&, T);                                                  \
   template Var<T> entropy_coef_loss(Tape<T>&, ad::Param<T>&, Var<T>, T, CoefLossForm);             \
   template Var<T> q_log(Var<T>, T, LogType);                                                       \
+  template T bregman_coefficient(const MdpoCoefficients<T>&);                                      \
   template Var<T> mdpo_policy_loss(Tape<T>&, Var<T>, const PolicySample<T>&, const PolicyDist<T>&, \
                                    nn::MLP<T>&, const MdpoCoefficients<T>&, Var<T>*);              \
   template Var<T> mdpo_critic_loss(Tape<T>&, const Batch<T>&, const PolicySample<T>&,              \

@@ -98,12 +98,26 @@ template <class T>
 Var<T> q_log(Var<T> log_prob_dims, T tsallis_q, LogType type = LogType::kQLog);
 
 template <class T>
+struct MdpoCoefficients;
+
+// The Bregman coefficient c_k = 1/t_k of this update: c, or max(c, lambda) under
+// step_at_least_lambda. Solved exactly, the policy loss below gives log pi_{k+1} =
+// (1 - lambda/c_k) log pi_k + Q/c_k + const: its error contracts only for lambda < 2 c_k, and
+// without sign changes for lambda <= c_k, the step condition of entropy-regularized natural
+// policy gradient (Cen et al. 2021, eta tau <= 1 - gamma).
+template <class T>
+T bregman_coefficient(const MdpoCoefficients<T>& k);
+
+template <class T>
 struct MdpoCoefficients {
   T bregman_step = T(0.4);  // c = 1/t_k
   T lambda_ = T(0.2);       // entropy coefficient
   T tsallis_q = T(1);       // q of the q-logarithm (1: KL / Shannon)
   T old_term_scale = T(1);  // the factor q on the old-policy term (= tsallis_q, except presets)
-  T policy_reg = T(1e-3);   // weight of mean(mu^2) and of mean(log_std^2)
+  // c_k = max(c, lambda), i.e. t_k lambda <= 1: the step size under which the linearized
+  // mirror-descent step contracts (examples/results/auto_step_bound). false: c_k = c.
+  bool step_at_least_lambda = false;
+  T policy_reg = T(1e-3);  // weight of mean(mu^2) and of mean(log_std^2)
   LogType log_type = LogType::kQLog;
   TsallisEstimator estimator = TsallisEstimator::kSample;
 };

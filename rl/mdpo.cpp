@@ -36,6 +36,7 @@ class Mdpo final : public Agent {
         target_entropy_(-static_cast<float>(c.act_dim)) {
     log_lambda_.value(0) = static_cast<float>(std::log(c.coef_init));
     k_.bregman_step = static_cast<float>(c.bregman_step);
+    k_.step_at_least_lambda = c.step_at_least_lambda;
     k_.tsallis_q = static_cast<float>(c.tsallis_q);
     k_.old_term_scale = static_cast<float>(c.old_term_scale);
     k_.policy_reg = static_cast<float>(c.policy_reg);

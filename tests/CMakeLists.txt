@@ -40,6 +40,7 @@ add_executable(rl_tests
   rl/test_losses.cpp
   rl/test_loss_properties.cpp
   rl/test_expected_l2.cpp
+  rl/test_step_bound.cpp
   rl/test_config.cpp
   rl/test_replay.cpp
   rl/test_train.cpp

@@ -127,6 +127,18 @@ TEST_CASE("config: the preset's settings are flags too: spelled out, they make t
         std::string::npos);
 }
 
+TEST_CASE("config: --bregman-step-at-least-lambda reaches the agent, is MDPO's, and is saved") {
+  CHECK_FALSE(agent_config(parse({}), 17, 6).step_at_least_lambda);
+  CHECK(
+      agent_config(parse({"--bregman-step-at-least-lambda", "true"}), 17, 6).step_at_least_lambda);
+  CHECK(error_of({"--bregman-step-at-least-lambda", "yes"}) ==
+        "--bregman-step-at-least-lambda: expected one of true, false, got 'yes'");
+  CHECK(error_of({"--algo", "sac", "--bregman-step-at-least-lambda", "true"}).find("not SAC's") !=
+        std::string::npos);
+  CHECK(config_json(parse({"--bregman-step-at-least-lambda", "true"}))
+            .find("\"bregman-step-at-least-lambda\": \"true\"") != std::string::npos);
+}
+
 TEST_CASE("config: --log-type, and the runs written before it resume as they began") {
   CHECK(agent_config(parse({"--log-type", "log"}), 17, 6).log_type == LogType::kLog);
   CHECK(error_of({"--algo", "mdpo", "--bregman", "tsallis", "--log-type", "log"}) ==
@@ -325,6 +337,9 @@ TEST_CASE("config: warnings for runs that learn nothing or can diverge") {
   CHECK(warned({"--lambda", "auto:1.0"}, "--lambda 1 is above --bregman-step 0.4"));
   CHECK(warned({"--algo", "mdpo", "--lambda", "0.5"}, "is above --bregman-step"));
   CHECK_FALSE(warned({"--lambda", "auto:1.0", "--old-policy-interval", "1"}, "bregman-step"));
+  // With c_k = max(c, lambda) the old-policy term's weight is never positive.
+  CHECK_FALSE(
+      warned({"--lambda", "auto:1.0", "--bregman-step-at-least-lambda", "true"}, "bregman-step"));
   CHECK(warnings(parse({"--preset", "mdpo-auto-released"})).empty());  // m = 1: theta_k = theta
   CHECK(warned({"--total-timesteps", "100"}, "makes no gradient step"));
 }
