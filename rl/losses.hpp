@@ -98,17 +98,6 @@ template <class T>
 Var<T> q_log(Var<T> log_prob_dims, T tsallis_q, LogType type = LogType::kQLog);
 
 template <class T>
-struct MdpoCoefficients;
-
-// The Bregman coefficient c_k = 1/t_k of this update: c, or max(c, lambda) under
-// step_at_least_lambda. Solved exactly, the policy loss below gives log pi_{k+1} =
-// (1 - lambda/c_k) log pi_k + Q/c_k + const: its error contracts only for lambda < 2 c_k, and
-// without sign changes for lambda <= c_k, the step condition of entropy-regularized natural
-// policy gradient (Cen et al. 2021, eta tau <= 1 - gamma).
-template <class T>
-T bregman_coefficient(const MdpoCoefficients<T>& k);
-
-template <class T>
 struct MdpoCoefficients {
   T bregman_step = T(0.4);  // c = 1/t_k
   T lambda_ = T(0.2);       // entropy coefficient
@@ -122,8 +111,16 @@ struct MdpoCoefficients {
   TsallisEstimator estimator = TsallisEstimator::kSample;
 };
 
+// The Bregman coefficient c_k = 1/t_k of this update: c, or max(c, lambda) under
+// step_at_least_lambda. Solved exactly, the policy loss below gives log pi_{k+1} =
+// (1 - lambda/c_k) log pi_k + Q/c_k + const: its error contracts only for lambda < 2 c_k, and
+// without sign changes for lambda <= c_k, the step condition of entropy-regularized natural
+// policy gradient (Cen et al. 2021, eta tau <= 1 - gamma).
+template <class T>
+T bregman_coefficient(const MdpoCoefficients<T>& k);
+
 // J_pi = mean[c l_q(a~|s; theta) + q (lambda - c) l_q(a~|s; theta_k) - Q1(s, a~)]
-//        + reg mean(mu^2) + reg mean(log_std^2),
+//        + reg mean(mu^2) + reg mean(log_std^2), c = bregman_coefficient(k),
 // a~ the current policy's sample, `old` the old policy pi_k's Gaussian at the same states
 // (frozen: no gradient into theta_k; gradients reach theta through u). Q1 is used frozen; its
 // node Q1(s, a~) goes to *q1_at_sample if given (the critic loss can reuse it, below).

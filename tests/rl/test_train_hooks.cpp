@@ -88,8 +88,7 @@ TEST_CASE(
   TrainConfig resumed = small("mdpo-auto", parts, 1500);
   resumed.resume = true;
   train(resumed, quiet);
-  CHECK(csv_without(whole + "/progress.csv", 2) == csv_without(parts + "/progress.csv", 2));
-  CHECK(csv_without(whole + "/eval.csv", 0) == csv_without(parts + "/eval.csv", 0));
+  check_same_csvs(whole, parts);
   fs::remove_all(whole);
   fs::remove_all(parts);
 }

@@ -29,8 +29,7 @@ TEST_CASE("train: a run stopped after a checkpoint and resumed writes the same C
     TrainConfig resumed = small(algo, parts, 1500);
     resumed.resume = true;
     train(resumed, quiet);
-    CHECK(csv_without(whole + "/progress.csv", 2) == csv_without(parts + "/progress.csv", 2));
-    CHECK(csv_without(whole + "/eval.csv", 0) == csv_without(parts + "/eval.csv", 0));
+    check_same_csvs(whole, parts);
     fs::remove_all(whole);
     fs::remove_all(parts);
   }
@@ -58,8 +57,7 @@ TEST_CASE(
   CHECK(end.step == 1500);
   CHECK(fs::exists(parts + "/policy.bin"));
   CHECK_FALSE(fs::exists(parts + "/checkpoint.bin.tmp.99999"));
-  CHECK(csv_without(whole + "/progress.csv", 2) == csv_without(parts + "/progress.csv", 2));
-  CHECK(csv_without(whole + "/eval.csv", 0) == csv_without(parts + "/eval.csv", 0));
+  check_same_csvs(whole, parts);
   fs::remove_all(whole);
   fs::remove_all(parts);
 }

@@ -1,7 +1,8 @@
-// Small runs for the trainer's tests: a fresh folder, a CSV without its wall-clock columns, and
-// SAC or MDPO-Auto on InvertedPendulum-v4 in about a second.
+// Small runs for the trainer's tests: a fresh folder, a CSV without its wall-clock columns, two
+// runs' CSVs compared, and SAC or MDPO-Auto on InvertedPendulum-v4 in about a second.
 #pragma once
 
+#include <doctest/doctest.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -30,6 +31,13 @@ inline std::string csv_without(const std::string& path, int drop) {
     out += line + "\n";
   }
   return out;
+}
+
+// Whether run folder b wrote what run folder a wrote, wall clock aside (e.g. a resumed run
+// against one never stopped).
+inline void check_same_csvs(const std::string& a, const std::string& b) {
+  CHECK(csv_without(a + "/progress.csv", 2) == csv_without(b + "/progress.csv", 2));
+  CHECK(csv_without(a + "/eval.csv", 0) == csv_without(b + "/eval.csv", 0));
 }
 
 inline TrainConfig small(const std::string& algo, const std::string& dir, std::int64_t total,
