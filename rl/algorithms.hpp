@@ -32,6 +32,7 @@ struct AgentConfig {
   double policy_reg = 1e-3;
   LogType log_type = LogType::kQLog;  // l_q's floor (plain log in the released preset)
   TsallisEstimator tsallis_estimator = TsallisEstimator::kSample;
+  PolicyQ policy_q = PolicyQ::kQ1;  // the critic the policy loss maximizes
 };
 
 std::unique_ptr<Agent> make_sac(const AgentConfig& config, std::uint64_t seed);

@@ -55,6 +55,7 @@ constexpr Named<bool> kBools[] = {{true, "true"}, {false, "false"}};
 constexpr Named<CoefLossForm> kCoefLosses[] = {{CoefLossForm::kLog, "log"},
                                                {CoefLossForm::kDirect, "direct"}};
 constexpr Named<LogType> kLogTypes[] = {{LogType::kQLog, "q-log"}, {LogType::kLog, "log"}};
+constexpr Named<PolicyQ> kPolicyQs[] = {{PolicyQ::kQ1, "q1"}, {PolicyQ::kMin, "min"}};
 constexpr Named<TsallisEstimator> kEstimators[] = {{TsallisEstimator::kSample, "sample"},
                                                    {TsallisEstimator::kExact, "exact"}};
 constexpr Named<bool> kExplorations[] = {{false, "stochastic"}, {true, "deterministic"}};
@@ -177,6 +178,10 @@ const std::vector<Flag>& flags() {
                 "dimension's density floored at 1e-6, at every q) or log (plain, no floor: q = 1 "
                 "only; the released MDPO-Auto code's, set by its preset)",
                 kLogTypes),
+      MDPO_ENUM(policy_q, "policy-q",
+                "the critic MDPO's policy loss maximizes: q1 (Q1 alone, the released MDPO and "
+                "MDPO-Auto code's) or min (min(Q1, Q2), SAC's actor's)",
+                kPolicyQs),
       MDPO_ENUM(tsallis_estimator, "tsallis-estimator",
                 "MDPO-Tsallis at q = 2: its l_2 terms at the policy's one sample (sample: the "
                 "paper's and its code's) or their expectations in closed form (exact)",

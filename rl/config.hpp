@@ -82,6 +82,7 @@ struct TrainConfig {
   double log_std_min = -20;  // the bottom of log sigma's clamped range (SB3's)
   CoefLossForm coef_loss = CoefLossForm::kLog;
   LogType log_type = LogType::kQLog;  // MDPO's l_q: floored q-log (its code) or plain log
+  PolicyQ policy_q = PolicyQ::kQ1;    // MDPO's policy loss: Q1 (its code) or min(Q1, Q2) (SAC's)
   TsallisEstimator tsallis_estimator = TsallisEstimator::kSample;  // MDPO-Tsallis q = 2's l_2
   // Set by presets (no flag): the released code's behaviour.
   bool deterministic_exploration = false;

@@ -143,10 +143,10 @@ void finalize(TrainConfig& c) {
                    c.step_at_least_lambda == defaults.step_at_least_lambda &&
                    c.old_policy_interval == defaults.old_policy_interval &&
                    c.policy_reg == defaults.policy_reg && c.log_type == defaults.log_type &&
-                   c.old_term_scale == defaults.old_term_scale),
+                   c.old_term_scale == defaults.old_term_scale && c.policy_q == defaults.policy_q),
           "--bregman, --tsallis-q, --bregman-step, --bregman-step-at-least-lambda, "
-          "--old-policy-interval, --policy-reg, --log-type, --old-term-scale: MDPO's settings, not "
-          "SAC's");
+          "--old-policy-interval, --policy-reg, --log-type, --old-term-scale, --policy-q: MDPO's "
+          "settings, not SAC's");
   require(c.log_type == LogType::kQLog || c.bregman == Bregman::kKl,
           "--log-type log: is the plain log-density, for --bregman kl only (tsallis needs q-log)");
   require(c.policy_reg >= 0, "--policy-reg: must not be negative");
@@ -214,6 +214,7 @@ AgentConfig agent_config(const TrainConfig& c, Index obs_dim, Index act_dim) {
   a.policy_reg = c.policy_reg;
   a.log_type = c.log_type;
   a.tsallis_estimator = c.tsallis_estimator;
+  a.policy_q = c.policy_q;
   a.tsallis_q = q_log_q(c);
   a.old_term_scale = old_term_scale(c);
   a.old_policy_interval = static_cast<int>(c.old_policy_interval);

@@ -128,7 +128,8 @@ T bregman_coefficient(const MdpoCoefficients<T>& k) {
 
 template <class T>
 Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& s, const PolicyDist<T>& old,
-                        nn::MLP<T>& q1, const MdpoCoefficients<T>& k, Var<T>* q1_at_sample) {
+                        nn::MLP<T>& q1, const MdpoCoefficients<T>& k, Var<T>* q_at_sample,
+                        nn::MLP<T>* q2) {
   const T c = bregman_coefficient(k);  // 1/t_k
   Var<T> lq, lq_old;                   // l_q(a~|s; theta), l_q(a~|s; theta_k)
   if (exact_l2(k, s.dist)) {
@@ -138,10 +139,11 @@ Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& s, const 
     lq = q_log(s.log_prob_dims, k.tsallis_q, k.log_type);
     lq_old = q_log(squashed_log_prob_dims(s.u, old), k.tsallis_q, k.log_type);
   }
-  Var<T> q = q_value(t, q1, obs, s.action, Grad::kFrozen);
-  if (q1_at_sample) *q1_at_sample = q;
-  // MDPO off-policy soft policy loss:
-  //   E[c l_q(theta) + q (lambda - c) l_q(theta_k) - Q1(s, a~)]
+  Var<T> q = q2 ? min_pair(q_values(t, q1, *q2, obs, s.action, Grad::kFrozen))
+                : q_value(t, q1, obs, s.action, Grad::kFrozen);
+  if (q_at_sample) *q_at_sample = q;
+  // MDPO off-policy soft policy loss (Eq. 7, Q1 or min(Q1, Q2) for Q):
+  //   E[c l_q(theta) + q (lambda - c) l_q(theta_k) - Q(s, a~)]
   Var<T> j = ad::mean(c * lq + (k.old_term_scale * (k.lambda_ - c)) * lq_old - q);
   if (k.policy_reg == T(0)) return j;
   // + 1e-3 mean(mu^2) + 1e-3 mean(log_std^2), the released code's regularizer.
@@ -166,8 +168,10 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   Var<T> a = stop_gradient(s.action);
   nn::MLP<T>& tq1 = c.v_target_q1 ? *c.v_target_q1 : c.q1;
   nn::MLP<T>& tq2 = c.v_target_q2 ? *c.v_target_q2 : c.q2;
+  const bool shared = !c.v_target_q1;
   Var<T> min_q =
-      c.q1_at_sample.id() >= 0 && !c.v_target_q1
+      shared && c.min_q_at_sample.id() >= 0 ? stop_gradient(c.min_q_at_sample)
+      : shared && c.q1_at_sample.id() >= 0
           ? ad::minimum(stop_gradient(c.q1_at_sample), q_value(t, tq2, obs, a, Grad::kFrozen))
           : min_pair(q_values(t, tq1, tq2, obs, a, Grad::kFrozen));
   Var<T> lq = stop_gradient(exact_l2(k, s.dist) ? expected_l2(s.dist)
@@ -189,7 +193,7 @@ Var<T> mdpo_critic_loss(Tape<T>& t, const Batch<T>& batch, const PolicySample<T>
   template Var<T> q_log(Var<T>, T, LogType);                                                       \
   template T bregman_coefficient(const MdpoCoefficients<T>&);                                      \
   template Var<T> mdpo_policy_loss(Tape<T>&, Var<T>, const PolicySample<T>&, const PolicyDist<T>&, \
-                                   nn::MLP<T>&, const MdpoCoefficients<T>&, Var<T>*);              \
+                                   nn::MLP<T>&, const MdpoCoefficients<T>&, Var<T>*, nn::MLP<T>*); \
   template Var<T> mdpo_critic_loss(Tape<T>&, const Batch<T>&, const PolicySample<T>&,              \
                                    MdpoCritics<T>, const MdpoCoefficients<T>&, T,                  \
                                    CriticParts<T>*);

@@ -119,15 +119,22 @@ struct MdpoCoefficients {
 template <class T>
 T bregman_coefficient(const MdpoCoefficients<T>& k);
 
+// The critic MDPO's policy loss maximizes (--policy-q).
+enum class PolicyQ {
+  kQ1,   // Q1(s, a~) alone: the released MDPO and MDPO-Auto code's (default)
+  kMin,  // min(Q1, Q2)(s, a~): SAC's actor's, the clipped double Q of Fujimoto et al. 2018
+};
+
 // J_pi = mean[c l_q(a~|s; theta) + q (lambda - c) l_q(a~|s; theta_k) - Q1(s, a~)]
 //        + reg mean(mu^2) + reg mean(log_std^2), c = bregman_coefficient(k),
 // a~ the current policy's sample, `old` the old policy pi_k's Gaussian at the same states
-// (frozen: no gradient into theta_k; gradients reach theta through u). Q1 is used frozen; its
-// node Q1(s, a~) goes to *q1_at_sample if given (the critic loss can reuse it, below).
+// (frozen: no gradient into theta_k; gradients reach theta through u). Given q2 (PolicyQ::kMin),
+// min(Q1, Q2)(s, a~) takes Q1's place. The critics are used frozen; the node of their value at
+// a~ goes to *q_at_sample if given (the critic loss can reuse it, below).
 template <class T>
 Var<T> mdpo_policy_loss(Tape<T>& t, Var<T> obs, const PolicySample<T>& sample,
                         const PolicyDist<T>& old, nn::MLP<T>& q1, const MdpoCoefficients<T>& k,
-                        Var<T>* q1_at_sample = nullptr);
+                        Var<T>* q_at_sample = nullptr, nn::MLP<T>* q2 = nullptr);
 
 template <class T>
 struct MdpoCritics {
@@ -144,6 +151,9 @@ struct MdpoCritics {
   // the same values up to summation order (bit for bit in float at Walker2d's sizes). Unset (or
   // with v_target_q1), it runs both.
   Var<T> q1_at_sample{};
+  // min(Q1, Q2)(s, a~) as the policy loss computed it (PolicyQ::kMin): the V target's min_q
+  // itself, no critic forward at all. Ignored with v_target_q1.
+  Var<T> min_q_at_sample{};
 };
 
 // J_Q1 + J_Q2 + J_V, trained by one optimizer:

@@ -1,6 +1,7 @@
 // Off-policy soft MDPO (Tomar et al.) and MDPO-Auto (Li, the seed report), one gradient step:
 //   1. sample a~ = tanh(mu + sigma eps) at s; pi_k's Gaussian at s (frozen)
-//   2. from this one forward pass: J_pi (c l_q(theta) + q (lambda - c) l_q(theta_k) - Q1) and
+//   2. from this one forward pass: J_pi (c l_q(theta) + q (lambda - c) l_q(theta_k) - Q1, or
+//      min(Q1, Q2) with --policy-q min) and
 //      J_Q1 + J_Q2 + J_V (V target min(Q1,Q2)(s,a~) - lambda l_q(a~|s;theta))
 //   3. policy step, then value step (one Adam over Q1, Q2 and V)
 //   4. MDPO-Auto: lambda step on L(lambda) = -mean(log lambda (log pi(a~|s) + H)) (Eq. 8),
@@ -61,12 +62,15 @@ class Mdpo final : public Agent {
     PolicyDist<float> old;  // pi_k at s, frozen, computed beside the sample (one pair graph)
     PolicySample<float> s = policy_.sample_beside(t, obs, t.input(eps), old_policy_, old);  // 1.
     k_.lambda_ = lambda;                                                                    // 2.
-    Var<float> q1_at_sample;  // Q1(s, a~): the policy loss's, reused by the V target
-    Var<float> policy_loss = mdpo_policy_loss(t, obs, s, old, q1_, k_, &q1_at_sample);
+    const bool min_q = c_.policy_q == PolicyQ::kMin;
+    Var<float> q_at_sample;  // Q1 or min(Q1, Q2) at (s, a~): the policy loss's, reused below
+    Var<float> policy_loss =
+        mdpo_policy_loss(t, obs, s, old, q1_, k_, &q_at_sample, min_q ? &q2_ : nullptr);
+    MdpoCritics<float> critics{q1_, q2_, v_, v_target_};
+    (min_q ? critics.min_q_at_sample : critics.q1_at_sample) = q_at_sample;
     CriticParts<float> parts;
     Var<float> value_loss =
-        mdpo_critic_loss(t, b, s, {q1_, q2_, v_, v_target_, nullptr, nullptr, q1_at_sample}, k_,
-                         static_cast<float>(c_.gamma), &parts);
+        mdpo_critic_loss(t, b, s, critics, k_, static_cast<float>(c_.gamma), &parts);
     UpdateMetrics m;
     diagnose(m.d, s, parts, value_loss);
     if (probe) write_probe(*probe, b, s, parts);

@@ -139,6 +139,15 @@ TEST_CASE("config: --bregman-step-at-least-lambda reaches the agent, is MDPO's, 
             .find("\"bregman-step-at-least-lambda\": \"true\"") != std::string::npos);
 }
 
+TEST_CASE("config: --policy-q reaches the agent, is MDPO's, and is saved") {
+  CHECK(agent_config(parse({}), 17, 6).policy_q == PolicyQ::kQ1);
+  CHECK(agent_config(parse({"--policy-q", "min"}), 17, 6).policy_q == PolicyQ::kMin);
+  CHECK(error_of({"--policy-q", "q2"}) == "--policy-q: expected one of q1, min, got 'q2'");
+  CHECK(error_of({"--algo", "sac", "--policy-q", "min"}).find("not SAC's") != std::string::npos);
+  CHECK(config_json(parse({"--policy-q", "min"})).find("\"policy-q\": \"min\"") !=
+        std::string::npos);
+}
+
 TEST_CASE("config: --log-type, and the runs written before it resume as they began") {
   CHECK(agent_config(parse({"--log-type", "log"}), 17, 6).log_type == LogType::kLog);
   CHECK(error_of({"--algo", "mdpo", "--bregman", "tsallis", "--log-type", "log"}) ==

@@ -223,14 +223,14 @@ TEST_CASE("MDPO critic loss: the Q target bootstraps through V_target unless ter
   CHECK(loss == doctest::Approx(want).epsilon(1e-14));
 }
 
-// The update hands the policy loss's Q1(s, a~) to the critic loss, whose V target then runs Q2
-// alone: the same losses and gradients as the V target running both critics, and no gradient
-// from J_V reaches the policy through the shared node. Equal up to summation order: Q1 alone and
-// Q1 as half of a pair may be summed differently (Eigen blocks a column block of a wider output
-// its own way; at Walker2d's sizes in float, libxsmm's kernels give the same bits, and training
-// runs are bit-identical).
-TEST_CASE("MDPO critic loss: reusing the policy loss's Q1(s, a~) changes nothing") {
-  auto run = [](bool share) {
+// The update hands the policy loss's Q1(s, a~) (or, with --policy-q min, its min(Q1, Q2)(s, a~))
+// to the critic loss, whose V target then runs Q2 alone (or no critic): the same losses and
+// gradients as the V target running both critics, and no gradient from J_V reaches the policy
+// through the shared node. Equal up to summation order: Q1 alone and Q1 as half of a pair may be
+// summed differently (Eigen blocks a column block of a wider output its own way; at Walker2d's
+// sizes in float, libxsmm's kernels give the same bits, and training runs are bit-identical).
+TEST_CASE("MDPO critic loss: reusing the policy loss's Q(s, a~) changes nothing") {
+  auto run = [](bool share, bool min_q) {
     Fixture f;
     Tape<double> t;
     V obs = t.input(f.batch.obs);
@@ -238,11 +238,11 @@ TEST_CASE("MDPO critic loss: reusing the policy loss's Q1(s, a~) changes nothing
     PolicyDist<double> old = f.old_policy.dist(t, obs, Grad::kFrozen);
     MdpoCoefficients<double> k;
     k.lambda_ = 0.2;
-    V q1_at_sample;
-    V policy_loss =
-        mdpo_policy_loss<double>(t, obs, s, old, f.q1, k, share ? &q1_at_sample : nullptr);
+    V q_at_sample;
+    V policy_loss = mdpo_policy_loss<double>(
+        t, obs, s, old, f.q1, k, share ? &q_at_sample : nullptr, min_q ? &f.q2 : nullptr);
     MdpoCritics<double> c{f.q1, f.q2, f.v, f.v_target};
-    c.q1_at_sample = q1_at_sample;
+    (min_q ? c.min_q_at_sample : c.q1_at_sample) = q_at_sample;
     V critic_loss = mdpo_critic_loss<double>(t, f.batch, s, c, k, 0.9);
     std::vector<M> out = {M::Constant(1, 1, policy_loss.item()),
                           M::Constant(1, 1, critic_loss.item())};
@@ -257,11 +257,14 @@ TEST_CASE("MDPO critic loss: reusing the policy loss's Q1(s, a~) changes nothing
     for (const auto* p : f.policy.parameters()) CHECK(p->grad.isZero(0.0));  // none from J_V
     return out;
   };
-  const std::vector<M> both = run(false), shared = run(true);
-  REQUIRE(both.size() == shared.size());
-  for (std::size_t i = 0; i < both.size(); ++i) {
-    CHECK((both[i] - shared[i]).cwiseAbs().maxCoeff() <=
-          1e-13 * (1 + both[i].cwiseAbs().maxCoeff()));
+  for (bool min_q : {false, true}) {
+    INFO("--policy-q " << (min_q ? "min" : "q1"));
+    const std::vector<M> both = run(false, min_q), shared = run(true, min_q);
+    REQUIRE(both.size() == shared.size());
+    for (std::size_t i = 0; i < both.size(); ++i) {
+      CHECK((both[i] - shared[i]).cwiseAbs().maxCoeff() <=
+            1e-13 * (1 + both[i].cwiseAbs().maxCoeff()));
+    }
   }
 }
 

@@ -90,6 +90,36 @@ TEST_CASE("MDPO policy loss: gradients in the actor, KL and Tsallis, no gradient
   }
 }
 
+// --policy-q min: the loss takes min(Q1, Q2)(s, a~) in Q1's place, so at one sample it differs
+// from Q1's loss by exactly mean(Q1 - min(Q1, Q2)), and its gradient reaches the actor through
+// whichever critic is the smaller at each state, never the critics themselves.
+TEST_CASE("MDPO policy loss on min(Q1, Q2): Q1's loss shifted by mean(Q1 - min), gradients") {
+  Fixture f;
+  MdpoCoefficients<double> k;
+  k.lambda_ = 0.2;
+  auto loss = [&](Tape<double>& t, bool min_q) {
+    V obs = t.input(f.batch.obs);
+    PolicyDist<double> old = f.old_policy.dist(t, obs, Grad::kFrozen);
+    return mdpo_policy_loss<double>(t, obs, f.sample(t), old, f.q1, k, nullptr,
+                                    min_q ? &f.q2 : nullptr);
+  };
+  Tape<double> t;
+  const double j_q1 = loss(t, false).item(), j_min = loss(t, true).item();
+  V obs = t.input(f.batch.obs);
+  const M q = q_values<double>(t, f.q1, f.q2, obs, f.sample(t).action, Grad::kFrozen).value();
+  const M q1 = q.col(0), q_min = q.rowwise().minCoeff();
+  REQUIRE((q.col(0).array() < q.col(1).array()).any());  // both branches of the min are taken
+  REQUIRE((q.col(0).array() > q.col(1).array()).any());
+  CHECK(j_min - j_q1 == doctest::Approx((q1 - q_min).mean()).epsilon(1e-12));
+  expect_gradients(
+      "mdpo policy min(Q1, Q2)", [&](Tape<double>& tt) { return loss(tt, true); },
+      f.policy.parameters());
+  Tape<double> t2;
+  t2.backward(loss(t2, true));
+  CHECK(all_zero(f.q1.parameters()));
+  CHECK(all_zero(f.q2.parameters()));
+}
+
 TEST_CASE("MDPO critic loss: gradients in Q1, Q2 and V, none into V_target or the policy") {
   for (double q : {1.0, 2.0}) {
     Fixture f;
