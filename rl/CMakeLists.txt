@@ -6,6 +6,7 @@ mdpo_add_library(rl rl
   sac.cpp
   mdpo.cpp
   config.cpp
+  config_flags.cpp
   config_checks.cpp
   config_json.cpp
   run_files.cpp

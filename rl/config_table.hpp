@@ -1,4 +1,4 @@
-// The flag table of `mdpo train`, shared by the parser (config.cpp) and the checks
+// The flag table of `mdpo train` (defined in config_flags.cpp), shared by the parser (config.cpp)
 // (config_checks.cpp): each flag's name, help, and how it reads and prints itself, and the value
 // readers every flag uses. Internal to rl/.
 #pragma once
@@ -25,6 +25,8 @@ struct Flag {
 };
 
 const std::vector<Flag>& flags();
+// The flag named `name`, or a UsageError naming it.
+const Flag& find_flag(const std::string& name);
 
 [[noreturn]] void bad_value(const std::string& flag, const std::string& what, const std::string& v);
 std::int64_t to_int(const std::string& flag, const std::string& v);
