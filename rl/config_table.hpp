@@ -1,6 +1,6 @@
 // The flag table of `mdpo train` (defined in config_flags.cpp), shared by the parser (config.cpp)
-// (config_checks.cpp): each flag's name, help, and how it reads and prints itself, and the value
-// readers every flag uses. Internal to rl/.
+// and the checks (config_checks.cpp): each flag's name, help, and how it reads and prints itself,
+// and the value readers every flag uses. Internal to rl/.
 #pragma once
 
 #include <cstdint>
