@@ -36,11 +36,12 @@ grep -q '^| `mdpo-kl__InvertedPendulum-v4.bin` | InvertedPendulum-v4 | MDPO-KL, 
   "$MDPO_POLICIES/README.md" || fail "no README row"
 ship "$run" > /dev/null  # again: the row is replaced, not added
 [[ $(rows) == $((n0 + 1)) ]] || fail "shipping again added a row"
-/usr/bin/python3 - "$mdpo" "$MDPO_POLICIES" <<'PY'
-import json, re, subprocess, sys
-mdpo, folder = sys.argv[1], sys.argv[2]
+/usr/bin/python3 - "$mdpo" "$MDPO_POLICIES" "$run" <<'PY'
+import json, os, re, subprocess, sys
+mdpo, folder, run = sys.argv[1], sys.argv[2], sys.argv[3]
 p = [p for p in json.load(open(f"{folder}/policies.json"))["policies"]
      if p["file"] == "mdpo-kl__InvertedPendulum-v4.bin"][0]  # this test's, not a shipped one
+assert p["run"] == os.path.abspath(run), p["run"]  # outside the checkout: the folder as given
 out = subprocess.run([mdpo, "eval", f"{folder}/{p['file']}", "--episodes", "3", "--seed", "1"],
                      capture_output=True, text=True, check=True).stdout
 assert [float(x) for x in re.findall(r"episode \d+: return (\S+)", out)] == p["check"]["returns"]
