@@ -2,7 +2,8 @@
 # The shipped policies (examples/policies, issue 30): every one loads in `mdpo eval` on a fresh
 # clone and, over its 3 recorded episodes, returns what policies.json records (exactly, on the
 # CPU kind and build that recorded it), within 4 standard errors of the difference of two
-# 3-episode means (from the 10-episode spread of its run's evaluation). And one gives a video.
+# 3-episode means (from the larger std of its run's 10 evaluation episodes and of its 30-episode
+# spread, which ship-policy measures: 10 episodes can understate it). And one gives a video.
 #   tests/rl/test_policies.sh MDPO_BINARY
 set -euo pipefail
 mdpo=$1
@@ -16,6 +17,7 @@ policies = json.load(open(f"{folder}/policies.json"))["policies"]
 assert len(policies) >= 10, "fewer shipped policies than the table had"
 files = sorted(f for f in os.listdir(folder) if f.endswith(".bin"))
 assert files == sorted(p["file"] for p in policies), "files without a row, or rows without a file"
+failed = []
 for p in policies:
     c = p["check"]
     out = subprocess.run([mdpo, "eval", f"{folder}/{p['file']}", "--episodes", str(c["episodes"]),
@@ -26,12 +28,16 @@ for p in policies:
     # Another kernel (another CPU, or the sanitizer build) rounds differently, and an episode's
     # trajectory then parts from the recorded one: the 3 episodes become new draws of the
     # policy's return. Two means of 3 draws differ by std * sqrt(2/3) in one standard error;
-    # allow 4 of them, plus 1% of the return for policies whose episodes barely vary.
-    tol = 4 * p["eval_10"]["std"] * math.sqrt(2 / 3) + 0.01 * abs(want)
-    ok = abs(mean - want) <= tol
+    # allow 4 of them, plus 1% of the return for policies whose episodes barely vary. The std is
+    # the larger of the run's 10 episodes' and the 30-episode spread's (SAC Humanoid: 462, 1226).
+    std = max(p["eval_10"]["std"], p["spread"]["std"])
+    tol = 4 * std * math.sqrt(2 / 3) + 0.01 * abs(want)
+    ok = abs(mean - want) <= tol and len(got) == c["episodes"]
     print(f"{p['file']}: {mean:.2f} against {want:.2f} (within {tol:.2f}): "
           f"{'ok' if ok else 'FAILED'}")
-    assert ok and len(got) == c["episodes"]
+    if not ok:
+        failed.append(p["file"])
+assert not failed, f"{len(failed)} shipped policies off their record: {', '.join(failed)}"
 PY
 if command -v ffmpeg > /dev/null; then
   "$mdpo" eval "$root/examples/policies/sac__HalfCheetah-v4.bin" --episodes 1 --video "$work/v.mp4" \

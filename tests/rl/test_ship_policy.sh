@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # scripts/ship-policy on a copy of examples/policies: a run's policy goes in beside the shipped
-# ones with its evaluation and 3-episode check, and the README's table is written again from
-# policies.json; shipping the same task and algorithm again replaces the row; a folder not named
-# as a run's, or one without a policy, gets one line and exit 2 and changes nothing.
+# ones with its evaluation, 3-episode check and 30-episode spread, and the README's table is
+# written again from policies.json; shipping the same task and algorithm again replaces the row; a folder not named
+# as a run's, one without a policy, or none, gets one line and exit 2 and changes nothing.
 #   tests/rl/test_ship_policy.sh MDPO_BINARY
 set -euo pipefail
 mdpo=$1
@@ -45,6 +45,13 @@ assert p["run"] == os.path.abspath(run), p["run"]  # outside the checkout: the f
 out = subprocess.run([mdpo, "eval", f"{folder}/{p['file']}", "--episodes", "3", "--seed", "1"],
                      capture_output=True, text=True, check=True).stdout
 assert [float(x) for x in re.findall(r"episode \d+: return (\S+)", out)] == p["check"]["returns"]
+out = subprocess.run([mdpo, "eval", f"{folder}/{p['file']}", "--episodes", "30", "--seed", "2"],
+                     capture_output=True, text=True, check=True).stdout
+got = [float(x) for x in re.findall(r"episode \d+: return (\S+)", out)]
+mean = sum(got) / 30
+std = (sum((r - mean) ** 2 for r in got) / 29) ** 0.5
+assert p["spread"] == {"episodes": 30, "seed": 2, "mean": round(mean, 2), "std": round(std, 2)}, p
+assert all("spread" in q for q in json.load(open(f"{folder}/policies.json"))["policies"])
 PY
 cp "$MDPO_POLICIES/policies.json" "$work/before.json"
 for bad in "$work/notarun" "$work/sac__Hopper-v4__seed0"; do
@@ -53,5 +60,8 @@ for bad in "$work/notarun" "$work/sac__Hopper-v4__seed0"; do
   err=$(ship "$bad" 2>&1) || status=$?
   [[ $status == 2 && $(wc -l <<< "$err") == 1 ]] || fail "$bad: status $status, '$err'"
 done
+status=0
+err=$(ship 2>&1) || status=$?  # neither a run folder nor --respread
+[[ $status == 2 && $(wc -l <<< "$err") == 1 ]] || fail "no run folder: status $status, '$err'"
 cmp -s "$work/before.json" "$MDPO_POLICIES/policies.json" || fail "a refused ship changed the table"
 echo "ship-policy: ok"
