@@ -29,7 +29,7 @@ for p in policies:
     # trajectory then parts from the recorded one: the 3 episodes become new draws of the
     # policy's return. Two means of 3 draws differ by std * sqrt(2/3) in one standard error;
     # allow 4 of them, plus 1% of the return for policies whose episodes barely vary. The std is
-    # the larger of the run's 10 episodes' and the 30-episode spread's (SAC Humanoid: 462, 1226).
+    # the larger of the run's 10 episodes' and the 30-episode spread's (SAC Humanoid: 462, 1452).
     std = max(p["eval_10"]["std"], p["spread"]["std"])
     tol = 4 * std * math.sqrt(2 / 3) + 0.01 * abs(want)
     ok = abs(mean - want) <= tol and len(got) == c["episodes"]

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # scripts/ship-policy on a copy of examples/policies: a run's policy goes in beside the shipped
 # ones with its evaluation, 3-episode check and 30-episode spread, and the README's table is
-# written again from policies.json; shipping the same task and algorithm again replaces the row; a folder not named
-# as a run's, one without a policy, or none, gets one line and exit 2 and changes nothing.
+# written again from policies.json; shipping the same task and algorithm again replaces the row;
+# a folder not named as a run's, one without a policy, none, or one beside --respread, gets one
+# line and exit 2 and changes nothing.
 #   tests/rl/test_ship_policy.sh MDPO_BINARY
 set -euo pipefail
 mdpo=$1
@@ -63,5 +64,8 @@ done
 status=0
 err=$(ship 2>&1) || status=$?  # neither a run folder nor --respread
 [[ $status == 2 && $(wc -l <<< "$err") == 1 ]] || fail "no run folder: status $status, '$err'"
+status=0
+err=$(ship "$run" --respread 2>&1) || status=$?
+[[ $status == 2 && $(wc -l <<< "$err") == 1 ]] || fail "--respread, a run: status $status, '$err'"
 cmp -s "$work/before.json" "$MDPO_POLICIES/policies.json" || fail "a refused ship changed the table"
 echo "ship-policy: ok"
