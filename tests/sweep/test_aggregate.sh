@@ -116,6 +116,11 @@ grep -q "^| mdpo (paper) " "$work/fig2/results.md" && fail "--with sac also took
 grep -q "^| Hopper-v4 | mdpo | sac (paper) | 3,000,000 | last evaluation | 2, 2 | -200.0 |" \
   "$work/fig2/results.md" || fail "--with: no pair against the other folder's group"
 [[ -s $work/fig2/returns.png ]] || fail "--with: no figure"
+# A palette PNG (IHDR colour type 3), so that a sweep's every commit of its figures stays small.
+[[ $(head -c 8 "$work/fig2/returns.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] ||
+  fail "returns.png is not a PNG"
+[[ $(od -An -tu1 -j25 -N1 "$work/fig2/returns.png" | tr -d ' ') == 3 ]] ||
+  fail "returns.png is not a palette PNG"
 
 # --until: a stage's view counts a divergence only if it came by then (the failed line's step).
 failed=$work/runs/sac__Hopper-v4__seed2/failed
