@@ -120,8 +120,11 @@ def claims(runs, unfixed):
     out = ["### The claims, task by task\n",
            "A against B on each task at the largest budget both reached, by each run's mean of "
            "its last 10 evaluations: A − B, Welch's 95% interval, the exact two-sided permutation"
-           " test's p (the smallest p 3 seeds a side can give is 0.1, 5 a side 0.008), and the "
-           "verdict at p < 0.05 (one run a side is not tested). The p are not corrected for the "
+           " test's p (the smallest p 3 seeds a side can give is 0.1, 5 against 3 0.036, 5 a "
+           "side 0.008), and the verdict at p < 0.05 (one run a side is not tested). So with the "
+           "benchmark's 3 seeds a side no verdict can be a difference, whatever the returns: "
+           "only Walker2d, with `../paper_1m`'s 5, can show one, and elsewhere Welch's interval "
+           "is the one to read (it assumes normal returns). The p are not corrected for the "
            "many tests: with five claims on nine tasks, one in twenty would pass 0.05 by chance.\n"]
     for a, b, who in CLAIMS:
         rows, above, shown = [], 0, []
