@@ -104,6 +104,9 @@ endif()
 add_test(NAME "sweep: a stopped local sweep resumes, keeps finished runs, and aggregates"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_local.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_local)
+add_test(NAME "sweep: first orders the local runner's runs within a seed"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_first.sh $<TARGET_FILE:mdpo>
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_first)
 add_test(NAME "sweep: --until pauses every run at a step, the next stage takes them to the end"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_stages.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_stages)
