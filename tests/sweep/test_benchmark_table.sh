@@ -2,9 +2,10 @@
 # examples/results/benchmark/table.py on made-up runs: per budget the mean ± 1.96·std/√n over the
 # runs that reached it with n, and the mean of each run's last 10 evaluations up to it; a run that
 # stopped early counts only where it got to; the anchors of that budget beside, a 100k task's at
-# 300k said so; paper_1m's MDPO-Tsallis marked †; the claims task by task (an untested pair with
-# one run a side, Welch and the exact permutation p, "above" only at p < 0.05) and counted; the
-# cost per task from cpu.csv; a missing folder or a broken cpu.csv is a one-line error.
+# 300k said so; paper_1m's MDPO-Tsallis marked †; the claims task by task at the largest budget
+# with 3 runs a side (an untested pair with one run a side, Welch and the exact permutation p,
+# "above" only at p < 0.05) and counted; the cost per task from cpu.csv; a missing folder or a
+# broken cpu.csv is a one-line error.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/common.sh" "" "$1"  # no binary: only scripts run here
@@ -31,6 +32,11 @@ for k in 0 1 2 3; do
   run "$b" sac__Swimmer-v4__seed$k 0 $((1 + k)) $((2 + k)) $((3 + k)) $((4 + k)) $((5 + k))
 done
 run "$b" mdpo-auto__Reacher-v4__seed0 -4 -2
+# Ant: 4 runs a side to 300k, one of them on to 1M: the claim stays at 300k with 4 a side.
+for algo in sac mdpo-auto; do
+  for k in 0 1 2; do run "$b" ${algo}__Ant-v4__seed$k 1 2 3 4 5 $((6 + k)); done
+  run "$b" ${algo}__Ant-v4__seed3 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20
+done
 printf 'start_step,end_step,cpu_s,wall_s\n0,60000,300,310\n50000,100000,150,160\n' \
   > "$b/mdpo-kl__Reacher-v4__seed0/cpu.csv"  # 110,000 steps in 450 s: 244 per CPU second
 out=$(/usr/bin/python3 "$table" --runs "$b" "$p")
@@ -42,7 +48,8 @@ grep -qF "| Reacher-v4 | – | -5 (n = 1) · -7 | – | -2 (n = 1) · -3 | at 30
   fail "a 100k task: $out"
 grep -qF "| Walker2d-v4 | – | – | 60 (n = 1) · 35 † | – |" <<< "$out" || fail "paper_1m: $out"
 [[ $(sed "/### The claims/q" <<< "$out" | grep -c "^| Reacher-v4") == 1 ]] || fail "Reacher past its 100k budget"
-grep -qF "above on 1 of 1 tasks; a difference at p < 0.05 on 1 (above on Swimmer-v4)" \
+grep -qF "| Ant-v4 | 300k | 4, 4 | +0 | " <<< "$out" || fail "a claim at 3+ runs a side: $out"
+grep -qF "above on 1 of 2 tasks; a difference at p < 0.05 on 1 (above on Swimmer-v4)" \
   <<< "$out" || fail "the claim counted: $out"
 grep -qF "| Swimmer-v4 | 300k | 4, 4 | +11 | " <<< "$out" || fail "a claim's row: $out"
 grep -qF " | 0.029 (2/70) | above |" <<< "$out" || fail "the permutation p: $out"

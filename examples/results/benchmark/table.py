@@ -89,15 +89,20 @@ def cell(per_run, budget):
 
 
 def compare(runs, a, b, env):
-    """A against B on a task at the largest budget both reached: the budget, each side's last-10
-    means, and the verdict with its numbers (a test needs two runs a side)."""
-    for budget in reversed(BUDGETS):
+    """A against B on a task at the largest budget both reached with three runs a side (the
+    benchmark's seeds), else two, else one, so that a stage-2 run alone at 1M does not displace
+    three a side at 300k: the budget, each side's last-10 means, and the verdict with its numbers
+    (a test needs two runs a side)."""
+    best = None
+    for budget in BUDGETS:
         xa = [last10(r, budget) for r in runs.get((a, env), []) if budget in dict(r)]
         xb = [last10(r, budget) for r in runs.get((b, env), []) if budget in dict(r)]
-        if xa and xb:
-            break
-    else:
+        n = min(len(xa), len(xb), 3)
+        if n and (best is None or n >= best[0]):
+            best = (n, budget, xa, xb)
+    if best is None:
         return None
+    _, budget, xa, xb = best
     diff = sum(xa) / len(xa) - sum(xb) / len(xb)
     if len(xa) < 2 or len(xb) < 2:
         return budget, xa, xb, diff, "–", "–", "untested (one run a side)"
@@ -118,7 +123,7 @@ def claims(runs, unfixed):
     and how many a difference at p < 0.05 either way."""
     name = dict(ALGOS)
     out = ["### The claims, task by task\n",
-           "A against B on each task at the largest budget both reached, by each run's mean of "
+           "A against B on each task at the largest budget both reached with three runs a side (else two, else one), by each run's mean of "
            "its last 10 evaluations: A − B, Welch's 95% interval, the exact two-sided permutation"
            " test's p (the smallest p 3 seeds a side can give is 0.1, 5 against 3 0.036, 5 a "
            "side 0.008), and the verdict at p < 0.05 (one run a side is not tested). So with the "
