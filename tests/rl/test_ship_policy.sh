@@ -67,5 +67,10 @@ err=$(ship 2>&1) || status=$?  # neither a run folder nor --respread
 status=0
 err=$(ship "$run" --respread 2>&1) || status=$?
 [[ $status == 2 && $(wc -l <<< "$err") == 1 ]] || fail "--respread, a run: status $status, '$err'"
+status=0  # a folder given as the binary: one line, no .tmp left beside the policies
+err=$("$root/scripts/ship-policy" "$run" --mdpo "$work" 2>&1) || status=$?
+[[ $status == 2 && $(wc -l <<< "$err") == 1 && $err == *"not an executable file"* ]] ||
+  fail "--mdpo a folder: status $status, '$err'"
+ls "$MDPO_POLICIES"/*.tmp > /dev/null 2>&1 && fail "a refused ship left a .tmp file"
 cmp -s "$work/before.json" "$MDPO_POLICIES/policies.json" || fail "a refused ship changed the table"
 echo "ship-policy: ok"
