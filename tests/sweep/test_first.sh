@@ -1,13 +1,10 @@
 #!/usr/bin/env bash
 # "first" orders the local runner within a seed: with one job, the runs finish seed by seed, the
-# named tasks first in the named order, then the rest in the manifest's order. A bad "first" is
-# one line and exit status 2.
+# named tasks first in the named order, then the rest in the manifest's order (a bad "first":
+# test_local.sh).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-export MDPO=$1
-work=$2
-rm -rf "$work" && mkdir -p "$work"
+source "$here/common.sh" "$1" "$2"
 cat > "$work/first.json" <<'JSON'
 {"algorithms": {"sac": ["--algo", "sac"]},
  "envs": ["InvertedPendulum-v4", "Reacher-v4", "InvertedDoublePendulum-v4"],
@@ -16,7 +13,7 @@ cat > "$work/first.json" <<'JSON'
  "args": ["--total-timesteps", "600", "--learning-starts", "500", "--eval-freq", "600",
           "--eval-episodes", "1", "--hidden", "16,16"]}
 JSON
-"$root/scripts/sweep" local "$work/first.json" --dir "$work/sweep" --jobs 1 > "$work/log" 2>&1
+sweep local "$work/first.json" --dir "$work/sweep" --jobs 1 > "$work/log" 2>&1
 # The order the runs ended in, by their status files' modification times.
 got=$(cd "$work/sweep" && for i in status/*; do
         echo "$(stat -c %.9Y "$i") $(sed -n "$(( ${i#status/} + 1 ))p" manifest.txt)"; done |
@@ -27,17 +24,8 @@ sac__InvertedPendulum-v4__seed0
 sac__InvertedDoublePendulum-v4__seed1
 sac__Reacher-v4__seed1
 sac__InvertedPendulum-v4__seed1"
-[[ $got == "$want" ]] || { echo "FAIL: runs ended in the order"; echo "$got"; exit 1; }
-grep -q "^sweep: first sac__InvertedDoublePendulum-v4__seed0, sac__Reacher-v4__seed0, " "$work/log" ||
-  { echo "FAIL: the runner did not say which runs come first"; cat "$work/log"; exit 1; }
+[[ $got == "$want" ]] || fail "runs ended in the order $got"
+grep -q "^sweep: first sac__InvertedDoublePendulum-v4__seed0, sac__Reacher-v4__seed0, " \
+  "$work/log" || fail "the runner did not say which runs come first: $(cat "$work/log")"
 
-for bad in '"first": ["Walker2d-v4"]' '"first": "Reacher-v4"' '"first": ["Reacher-v4", "Reacher-v4"]'; do
-  printf '{"algorithms": {"sac": []}, "envs": ["Reacher-v4"], "seeds": [0], %s}' "$bad" > "$work/bad.json"
-  set +e
-  out=$("$root/scripts/sweep" plan "$work/bad.json" --dir "$work/bad" 2>&1)
-  status=$?
-  set -e
-  [[ $status -eq 2 && $out == "sweep: $work/bad.json: 'first' must list distinct task ids of the sweep" ]] ||
-    { echo "FAIL: for $bad got status $status and [$out]"; exit 1; }
-done
 echo "PASS"

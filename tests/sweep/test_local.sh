@@ -25,6 +25,10 @@ expect_error '{"algorithms": {"sac": []}, "envs": ["Hopper-v4"]}' "'seeds' must 
 expect_error '{"algorithms": {"sac": []}, "envs": [], "seeds": [0]}' "'envs' must be a non-empty list"
 expect_error '{"algorithms": {"sac": []}, "envs": ["Hopper-v4"], "seeds": [0], "sedes": 1}' "unknown key 'sedes'"
 expect_error '{"algorithms": ' "Expecting value"
+for first in '["Walker2d-v4"]' '"Reacher-v4"' '["Reacher-v4", "Reacher-v4"]' '[["Reacher"]]'; do
+  expect_error "{\"algorithms\": {\"sac\": []}, \"envs\": [\"Reacher-v4\"], \"seeds\": [0], \
+\"first\": $first}" "'first' must list distinct task ids of the sweep"
+done
 
 "$root/scripts/sweep" local "$here/tiny.json" --dir "$d" --jobs 2 > "$work/first.log" 2>&1 &
 runner=$!
