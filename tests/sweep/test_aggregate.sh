@@ -135,6 +135,13 @@ grep -q "^| sac | 1 | 3 | 1 | 0 of 3 | 0 | 0 of 3 | 0 |$" "$work/fig3/results.md
   fail "--until: a divergence at the stage's step not counted"
 mv "$work/failed.kept" "$failed"
 
+# One run has no spread: its value alone, not "± 0.0" (its three evaluations 100, 200, 300).
+mkdir -p "$work/one/runs" && cp -r "$work/runs/sac__Hopper-v4__seed0" "$work/one/runs/"
+"$root/scripts/aggregate" "$work/one" --out "$work/one/fig" --budgets 1000000 > "$work/log4" ||
+  fail "aggregate, one run: $(tail -1 "$work/log4")"
+grep -q "^| sac | Hopper-v4 | 1 | 300.0 (n=1) | 3,000,000 | 100.0 (n=1) |" "$work/one/fig/results.md" ||
+  fail "one run: $(grep '^| sac |' "$work/one/fig/results.md")"
+
 # A run's file cut short or not a number: one line naming the file and line, exit status 2.
 expect_error() {  # eval.csv content, expected message
   rm -rf "$work/bad" && mkdir -p "$work/bad/runs/sac__Hopper-v4__seed0"
