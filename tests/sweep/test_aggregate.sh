@@ -139,7 +139,8 @@ mv "$work/failed.kept" "$failed"
 mkdir -p "$work/one/runs" && cp -r "$work/runs/sac__Hopper-v4__seed0" "$work/one/runs/"
 "$root/scripts/aggregate" "$work/one" --out "$work/one/fig" --budgets 1000000 > "$work/log4" ||
   fail "aggregate, one run: $(tail -1 "$work/log4")"
-grep -q "^| sac | Hopper-v4 | 1 | 300.0 (n=1) | 3,000,000 | 100.0 (n=1) |" "$work/one/fig/results.md" ||
+grep -q "^| sac | Hopper-v4 | 1 | 300.0 (n=1) | 3,000,000 | 100.0 (n=1) |" \
+  "$work/one/fig/results.md" ||
   fail "one run: $(grep '^| sac |' "$work/one/fig/results.md")"
 
 # A run's file cut short or not a number: one line naming the file and line, exit status 2.

@@ -124,7 +124,8 @@ def claims(runs, unfixed):
     name = dict(ALGOS)
     out = ["### The claims, task by task\n",
            "A against B on each task at the largest budget both reached with three runs a side "
-           "(else two, else one), by each run's mean of its last 10 evaluations: A − B, Welch's 95% interval, the exact two-sided permutation"
+           "(else two, else one), by each run's mean of its last 10 evaluations: A − B, "
+           "Welch's 95% interval, the exact two-sided permutation"
            " test's p (the smallest p 3 seeds a side can give is 0.1, 5 against 3 0.036, 5 a "
            "side 0.008), and the verdict at p < 0.05 (one run a side is not tested). So with the "
            "benchmark's 3 seeds a side no verdict can be a difference, whatever the returns: "
