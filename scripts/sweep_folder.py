@@ -201,6 +201,62 @@ def summary(d, lines):
             f"{steps} env steps logged in all")
 
 
+def budget_of(argv):
+    """The run's total steps: its --total-timesteps, else its config.json's; None if neither."""
+    if "--total-timesteps" in argv:
+        return int(flag_of(argv, "--total-timesteps"))
+    try:
+        with open(os.path.join(run_dir_of(argv), "config.json")) as f:
+            return int(json.load(f)["settings"]["total-timesteps"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def cpu_rows(run_dir):
+    """(env steps, CPU seconds) over the rows of run_dir/cpu.csv; (0, 0) without one."""
+    steps = cpu = 0.0
+    try:
+        with open(os.path.join(run_dir, "cpu.csv")) as f:
+            for row in list(f)[1:]:
+                start, end, cpu_s, _ = row.split(",")
+                steps, cpu = steps + int(end) - int(start), cpu + float(cpu_s)
+    except (OSError, ValueError):
+        return 0.0, 0.0
+    return steps, cpu
+
+
+def left(d, lines):
+    """What is left to run: env steps, and CPU hours at the rate the folder's cpu.csv rows give
+    the run's algorithm on its task (else any algorithm on its task): a resume's reload counts,
+    an evaluation counts. Runs whose budget or task's rate is unknown are said apart."""
+    rates = {}  # (algo, env) and (None, env): [steps, cpu]
+    for argv in lines:
+        steps, cpu = cpu_rows(run_dir_of(argv))
+        for key in ((algo_of(argv), flag_of(argv, "--env")), (None, flag_of(argv, "--env"))):
+            r = rates.setdefault(key, [0.0, 0.0])
+            r[0], r[1] = r[0] + steps, r[1] + cpu
+    steps_left = hours = 0.0
+    unknown = 0
+    for i, argv in enumerate(lines):
+        budget, st = budget_of(argv), state(d, i, argv)
+        if st == "finished" or st.startswith("failed"):
+            continue
+        # Without a checkpoint a run starts again from step 0 (restored, interrupted, new).
+        has_checkpoint = os.path.exists(os.path.join(run_dir_of(argv), "checkpoint.bin"))
+        at = last_step(argv) if has_checkpoint else 0
+        env = flag_of(argv, "--env")
+        known = [r for r in (rates.get((algo_of(argv), env)), rates.get((None, env)))
+                 if r and r[0] > 0 and r[1] > 0]
+        rate = known[0] if known else None
+        if budget is None or rate is None:
+            unknown += 1
+            continue
+        steps_left += max(budget - at, 0)
+        hours += max(budget - at, 0) * rate[1] / rate[0] / 3600
+    text = f"left: {int(steps_left)} env steps, about {hours:.1f} CPU hours at the rates of cpu.csv"
+    return text + (f"; {unknown} runs without a budget or a rate not counted" if unknown else "")
+
+
 def seed_of(argv):
     return int(argv[argv.index("--seed") + 1])
 

@@ -39,7 +39,8 @@ grep -Eq "unfinished|paused|finished" "$work/status1.log" || fail "status: $(cat
 x start "$exp" --jobs 2 > /dev/null
 for _ in $(seq 1200); do alive || break; sleep 0.1; done
 alive && fail "not finished after 120 s"
-x status "$exp" | tail -1 | grep -q "^4/4 finished" || { cat $d/sweep/logs/*.log | grep -v ^step; fail "not all finished: $(x status "$exp" | tail -1)"; }
+x status "$exp" | grep -q "^4/4 finished" ||
+  { cat $d/sweep/logs/*.log | grep -v ^step; fail "not all finished: $(x status "$exp" | tail -2)"; }
 grep -q -- "--until 2000" "$d/run.log" 2> /dev/null || grep -q "to step 2000" "$d/run.log" ||
   fail "no stage to 2000 in the log"
 x aggregate "$exp" > /dev/null
@@ -65,5 +66,5 @@ rm -rf "$MDPO_EXPERIMENTS"
 x start "$exp" --jobs 2 > "$work/start3.log"
 grep -q "4 runs restored" "$work/start3.log" || fail "restore: $(cat "$work/start3.log")"
 for _ in $(seq 300); do alive || break; sleep 0.1; done
-x status "$exp" | tail -1 | grep -q "^4/4 finished" || fail "after restore: $(x status "$exp" | tail -1)"
+x status "$exp" | grep -q "^4/4 finished" || fail "after restore: $(x status "$exp" | tail -2)"
 echo "experiment: started, paused, continued, stopped, resumed, aggregated, restored"

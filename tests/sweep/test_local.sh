@@ -57,9 +57,26 @@ wait "$runner" && { echo "FAIL: the stopped sweep reported success"; exit 1; }
 finished=$(cd "$d" && for i in 0 1 2 3; do [[ $(cat status/$i 2>/dev/null) == 0 ]] && echo $i; done || true)
 [[ -n $finished ]] || { echo "FAIL: no run finished before the stop"; exit 1; }
 stat -c '%Y %n' "$d"/runs/*/policy.bin > "$work/policies_before" 2>/dev/null || true
+# status says what is left: each unfinished run's 4000 steps less its last logged step if it has a
+# checkpoint to resume from (the estimate's step, within one log interval of the checkpoint's).
+want=0
+for i in 0 1 2 3; do
+  [[ $(cat "$d/status/$i" 2> /dev/null) == 0 ]] && continue
+  r=$(sed -n "$((i + 1))p" "$d/manifest.txt" | grep -o -- '--run-dir [^ ]*' | cut -d' ' -f2)
+  at=0
+  [[ -f $r/checkpoint.bin ]] &&
+    at=$(awk -F, 'NR > 1 { s = $1 } END { print s + 0 }' "$r/progress.csv")
+  want=$((want + 4000 - at))
+done
+left=$("$root/scripts/sweep" status "$here/tiny.json" --dir "$d" | tail -n 1)
+[[ $left =~ ^left:\ $want\ env\ steps,\ about\ [0-9.]+\ CPU\ hours ]] && (( want > 0 )) ||
+  { echo "FAIL: status says [$left], expected $want env steps left"; exit 1; }
 
 "$root/scripts/sweep" local "$here/tiny.json" --dir "$d" --jobs 2 > "$work/second.log" 2>&1
 check_outputs "$d"
+left=$("$root/scripts/sweep" status "$here/tiny.json" --dir "$d" | tail -n 1)
+[[ $left == "left: 0 env steps, about 0.0 CPU hours at the rates of cpu.csv" ]] ||
+  { echo "FAIL: all finished, status says [$left]"; exit 1; }
 grep -q "runs already done" "$work/second.log"
 while read -r mtime path; do
   [[ $(stat -c '%Y' "$path") == "$mtime" ]] || { echo "FAIL: finished run redone: $path"; exit 1; }
