@@ -236,7 +236,7 @@ def left(d, lines):
             r = rates.setdefault(key, [0.0, 0.0])
             r[0], r[1] = r[0] + steps, r[1] + cpu
     steps_left = hours = 0.0
-    unknown = 0
+    no_budget = no_rate = 0
     for i, argv in enumerate(lines):
         budget, st = budget_of(argv), state(d, i, argv)
         if st == "finished" or st.startswith("failed"):
@@ -248,13 +248,18 @@ def left(d, lines):
         known = [r for r in (rates.get((algo_of(argv), env)), rates.get((None, env)))
                  if r and r[0] > 0 and r[1] > 0]
         rate = known[0] if known else None
-        if budget is None or rate is None:
-            unknown += 1
+        if budget is None:
+            no_budget += 1
             continue
         steps_left += max(budget - at, 0)
-        hours += max(budget - at, 0) * rate[1] / rate[0] / 3600
+        if rate is None:
+            no_rate += 1
+        else:
+            hours += max(budget - at, 0) * rate[1] / rate[0] / 3600
     text = f"left: {int(steps_left)} env steps, about {hours:.1f} CPU hours at the rates of cpu.csv"
-    return text + (f"; {unknown} runs without a budget or a rate not counted" if unknown else "")
+    if no_rate:
+        text += f" ({no_rate} runs' hours not counted: no cpu.csv of their task yet)"
+    return text + (f"; {no_budget} runs of unknown budget not counted" if no_budget else "")
 
 
 def seed_of(argv):

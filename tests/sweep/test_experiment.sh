@@ -35,11 +35,27 @@ x stop "$exp" | grep -q "every run checkpointed" || fail "stop did not say it st
 alive && fail "still running after stop"
 x status "$exp" > "$work/status1.log"
 grep -Eq "unfinished|paused|finished" "$work/status1.log" || fail "status: $(cat "$work/status1.log")"
+# aggregate copies the runs that are done (finished, or paused at the stage) and leaves a run
+# under way out (the same experiment under the same name, with no aggregate steps).
+mkdir -p "$work/noagg"
+sed 's/"aggregate": \[.*\]}/"aggregate": []}/' "$exp" > "$work/noagg/tiny-exp.json"
+grep -q '"aggregate": \[\]' "$work/noagg/tiny-exp.json" || fail "no copy without aggregate steps"
+x aggregate "$work/noagg/tiny-exp.json" > "$work/agg1.log"
+while read -r i st rest; do
+  run=$(basename "${rest##* }")
+  if [[ $st == finished || $st == paused ]]; then
+    [[ -f $work/results/runs/$run/eval.csv ]] || fail "$run is $st and was not copied"
+  else
+    [[ ! -e $work/results/runs/$run ]] || fail "$run is $st and was copied"
+    grep -q "runs under way keep their committed files" "$work/agg1.log" ||
+      fail "aggregate: $(cat "$work/agg1.log")"
+  fi
+done < <(grep -E '^ +[0-9]+ ' "$work/status1.log")
 
 x start "$exp" --jobs 2 > /dev/null
 for _ in $(seq 1200); do alive || break; sleep 0.1; done
 alive && fail "not finished after 120 s"
-x status "$exp" | grep -q "^4/4 finished" ||
+grep -q "^4/4 finished" <<< "$(x status "$exp")" ||
   { cat $d/sweep/logs/*.log | grep -v ^step; fail "not all finished: $(x status "$exp" | tail -2)"; }
 grep -q -- "--until 2000" "$d/run.log" 2> /dev/null || grep -q "to step 2000" "$d/run.log" ||
   fail "no stage to 2000 in the log"
@@ -66,5 +82,5 @@ rm -rf "$MDPO_EXPERIMENTS"
 x start "$exp" --jobs 2 > "$work/start3.log"
 grep -q "4 runs restored" "$work/start3.log" || fail "restore: $(cat "$work/start3.log")"
 for _ in $(seq 300); do alive || break; sleep 0.1; done
-x status "$exp" | grep -q "^4/4 finished" || fail "after restore: $(x status "$exp" | tail -2)"
+grep -q "^4/4 finished" <<< "$(x status "$exp")" || fail "after restore: $(x status "$exp" | tail -2)"
 echo "experiment: started, paused, continued, stopped, resumed, aggregated, restored"
