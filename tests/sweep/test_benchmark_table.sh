@@ -5,7 +5,8 @@
 # 300k said so; paper_1m's MDPO-Tsallis marked †; the claims task by task at the largest budget
 # with 3 runs a side (an untested pair with one run a side, Welch and the exact permutation p,
 # "above" only at p < 0.05) and counted; the cost per task from cpu.csv; a missing folder or a
-# broken cpu.csv is a one-line error.
+# broken cpu.csv is a one-line error. Then the committed table.md is table.py's from the committed
+# runs, and the top README's 1M rows are its rows.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/common.sh" "" "$1"  # no binary: only scripts run here
@@ -64,4 +65,16 @@ err=$(/usr/bin/python3 "$table" --runs "$b" 2>&1) || status=$?
 status=0
 err=$(/usr/bin/python3 "$table" --runs "$work/none" 2>&1) || status=$?
 [[ $status == 2 && $(wc -l <<< "$err") == 1 && $err == *"no such folder"* ]] || fail "missing: $err"
+# The committed table is table.py's from the committed runs (not from runs of a sweep folder that
+# were never committed), and the top README's 1M rows, copied by hand, are its rows.
+committed=$root/examples/results/benchmark/table.md
+(cd "$root" && /usr/bin/python3 "$table") > "$work/table.md"
+cmp -s "$work/table.md" "$committed" ||
+  fail "table.md is not what table.py gives from the committed runs"
+rows=$(sed -n '/^### At 1M/,/^†/p' "$committed" | grep '^| [A-Za-z0-9]*-v4 ')
+readme=$(sed -n '/^Stage 2, at 1M so far/,/^With the bounds/p' "$root/README.md" |
+  grep '^| [A-Za-z0-9]*-v4 ')
+[[ -n $rows && $readme == "$rows" ]] ||
+  fail "README's 1M rows are not table.md's: $(comm -23 <(sort <<< "$readme") <(sort <<< "$rows") |
+    cut -d'|' -f2 | tr '\n' ' ')"
 echo "benchmark table: ok"
