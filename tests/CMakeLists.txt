@@ -119,10 +119,10 @@ add_test(NAME "sweep: one runner per sweep folder; a copied line is not run twic
 add_test(NAME "sweep: scripts/experiment starts, pauses, stops, resumes, aggregates and restores an experiment"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_experiment.sh $<TARGET_FILE:mdpo>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_experiment)
-add_test(NAME "sweep: an experiment's include at a commit copies the runs as committed then"
+add_test(NAME "sweep: experiment aggregate: an include at a commit copies the runs as committed then; a failed step changes no file"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_include.sh
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_include)
-set_tests_properties("sweep: an experiment's include at a commit copies the runs as committed then"
+set_tests_properties("sweep: experiment aggregate: an include at a commit copies the runs as committed then; a failed step changes no file"
   PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME "sweep: restore takes runs finished elsewhere as finished, the rest run from step 0"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_restore.sh $<TARGET_FILE:mdpo>

@@ -3,7 +3,7 @@
 # folder holds them now: sac-anchor-settings took SAC Hopper seed 0 from the benchmark at 300k
 # (commit fafb84b), and the benchmark's run has since gone to 1M. A run the commit lacks is an
 # error of one line; a bad commit is refused when the file is read. Skipped (77) in a clone
-# without that commit (a shallow one).
+# without that commit (a shallow one). An aggregate step that fails leaves its file as it was.
 #   tests/sweep/test_include.sh WORK
 set -euo pipefail
 source "$(dirname "$0")/common.sh" "" "$1"
@@ -40,4 +40,16 @@ sed "s/$at/fafb84b/" "$exp" > "$work/short.json"
 out=$(x aggregate "$work/short.json" 2>&1) && fail "a short commit was taken"
 grep -q "an include's 'commit' must be a full 40-hex commit" <<< "$out" ||
   fail "short commit: [$out]"
-echo "include at a commit: the runs as committed then, a missing run and a bad commit refused"
+
+# A script step that fails leaves the file it writes as it was, with one line and exit 2.
+echo before > "$work/out.md"
+sed 's|"aggregate": \[\]|"aggregate": [{"script": ["/bin/sh", "-c", "echo part; echo bad >\&2; exit 3"], "stdout": "'"$work"'/out.md"}]|' \
+  "$exp" > "$work/step.json"
+grep -q '"script"' "$work/step.json" || fail "no script step in the test's experiment"
+status=0
+out=$(x aggregate "$work/step.json" 2>&1) || status=$?
+[[ $status == 2 && $out == "experiment: /bin/sh -c "*"failed (exit 3): bad" ]] ||
+  fail "a failed step: status $status, [$out]"
+[[ $(cat "$work/out.md") == before ]] || fail "a failed step changed its file: $(cat "$work/out.md")"
+echo "include at a commit: the runs as committed then, a missing run and a bad commit refused;" \
+  "a failed step changes no file"
