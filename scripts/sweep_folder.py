@@ -20,9 +20,10 @@ def fail(msg):
 
 
 def write_atomic(path, text):
+    """path holds text (str or bytes) whole, or what it held before: never a part of it."""
     os.makedirs(os.path.dirname(path), exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), prefix=".tmp.")
-    with os.fdopen(fd, "w") as f:
+    with os.fdopen(fd, "wb" if isinstance(text, bytes) else "w") as f:
         f.write(text)
     os.chmod(tmp, 0o644)  # mkstemp's 0600 would hide the files from others on a cluster
     os.replace(tmp, path)
@@ -244,18 +245,17 @@ def left(d, lines):
         # Without a checkpoint a run starts again from step 0 (restored, interrupted, new).
         has_checkpoint = os.path.exists(os.path.join(run_dir_of(argv), "checkpoint.bin"))
         at = last_step(argv) if has_checkpoint else 0
-        env = flag_of(argv, "--env")
-        known = [r for r in (rates.get((algo_of(argv), env)), rates.get((None, env)))
-                 if r and r[0] > 0 and r[1] > 0]
-        rate = known[0] if known else None
         if budget is None:
             no_budget += 1
             continue
         steps_left += max(budget - at, 0)
-        if rate is None:
-            no_rate += 1
+        env = flag_of(argv, "--env")
+        known = [r for r in (rates.get((algo_of(argv), env)), rates.get((None, env)))
+                 if r and r[0] > 0 and r[1] > 0]
+        if known:
+            hours += max(budget - at, 0) * known[0][1] / known[0][0] / 3600
         else:
-            hours += max(budget - at, 0) * rate[1] / rate[0] / 3600
+            no_rate += 1
     text = f"left: {int(steps_left)} env steps, about {hours:.1f} CPU hours at the rates of cpu.csv"
     if no_rate:
         text += f" ({no_rate} runs' hours not counted: no cpu.csv of their task yet)"

@@ -30,7 +30,7 @@ copied=$(ls "$work/results/runs")
 [[ $copied == sac__Hopper-v4__seed0 ]] || fail "copied $copied"
 last=$(tail -1 "$got/eval.csv" | cut -d, -f1)
 [[ $last == 300000 ]] || fail "eval.csv ends at $last"
-ls "$work/results/runs"/*/*.tmp > /dev/null 2>&1 && fail "a temporary file was left"
+ls "$work/results/runs"/*/.tmp.* > /dev/null 2>&1 && fail "a temporary file was left"
 
 sed "s/\"sac__Hopper-v4\"/\"none__\"/" "$exp" > "$work/none.json"
 out=$(x aggregate "$work/none.json" 2>&1) && fail "an include with no run was taken"
