@@ -93,10 +93,10 @@ struct Cblas {
   }
   std::function<void()> call(const Shape& s, Operands& o) const {
     if (!sgemm) return {};
-    return [=, &o] {
-      sgemm(kColMajor, s.ta ? kTrans : kNoTrans, s.tb ? kTrans : kNoTrans, s.m, s.n, s.k, 1.f,
-            o.a.data(), static_cast<int>(o.a.rows()), o.b.data(), static_cast<int>(o.b.rows()), 0.f,
-            o.c.data(), s.m);
+    return [f = sgemm, s, &o] {
+      f(kColMajor, s.ta ? kTrans : kNoTrans, s.tb ? kTrans : kNoTrans, s.m, s.n, s.k, 1.f,
+        o.a.data(), static_cast<int>(o.a.rows()), o.b.data(), static_cast<int>(o.b.rows()), 0.f,
+        o.c.data(), s.m);
     };
   }
 };
@@ -277,8 +277,13 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
+// GCC 12 pairs a free() with the operator new it inlines and warns, not seeing that this
+// operator new is malloc; the pairing is right, so the warning is silenced here alone.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IONBF, 0);
