@@ -162,6 +162,29 @@ def done(st, until):
                                 int(st.split()[1]) >= until)
 
 
+def reached(d, i):
+    """The latest stage run i was paused at, here or where it was restored from (D/reached/<i>;
+    0 if none). A run restored as paused at a stage has that stage's rows committed, so when a
+    later stage has run it again from step 0 and stopped it short of the stage, the stage is
+    still done for it."""
+    try:
+        with open(os.path.join(d, "reached", str(i))) as f:
+            return int(f.read())
+    except (OSError, ValueError):
+        return 0
+
+
+def mark_reached(d, i, step):
+    if step > reached(d, i):
+        os.makedirs(os.path.join(d, "reached"), exist_ok=True)
+        write_atomic(os.path.join(d, "reached", str(i)), f"{step}\n")
+
+
+def stage_done(d, i, st, until):
+    """What a stage ending at `until` leaves out: run i is done() or reached the stage before."""
+    return done(st, until) or (until > 0 and reached(d, i) >= until)
+
+
 def record_cpu(run_dir, start, cpu_s, wall_s):
     """Adds a row to run_dir/cpu.csv for one process of the run: the last step logged before it
     (where it resumed, to within one log interval), the last after it, and its CPU and wall
@@ -282,7 +305,7 @@ def restore(d, src, commit, until=0):
         run_dir = run_dir_of(argv)
         name = os.path.basename(run_dir)
         from_dir = os.path.join(src, name)
-        if os.path.exists(run_dir) or not os.path.isdir(from_dir):
+        if not os.path.isdir(from_dir):
             continue
         try:
             with open(os.path.join(from_dir, "config.json")) as f:
@@ -300,8 +323,14 @@ def restore(d, src, commit, until=0):
         if commit and not any(len(made_by) >= 7 and (c.startswith(made_by) or
                                                      made_by.startswith(c))
                               for c in commit.split(",")):
-            print(f"sweep: {name}: made by {made_by}, not {commit}: not restored")
+            if not os.path.exists(run_dir):
+                print(f"sweep: {name}: made by {made_by}, not {commit}: not restored")
             continue
+        at = max(last_step_in(from_dir, "eval.csv"), last_step_in(from_dir))
+        if until > 0 and at >= until:
+            mark_reached(d, i, until)  # a run kept here that restarted from 0 is past the stage
+        if os.path.exists(run_dir):
+            continue  # kept: it runs on from where it is here
         failed = os.path.join(from_dir, "failed")
         if os.path.exists(failed):  # settled there (diverged): the same binary fails again here
             with open(failed) as f:
@@ -311,7 +340,7 @@ def restore(d, src, commit, until=0):
             code = "2"
         elif last_step_in(from_dir, "eval.csv") == budget or last_step_in(from_dir) == budget:
             code = "0"
-        elif until > 0 and max(last_step_in(from_dir, "eval.csv"), last_step_in(from_dir)) >= until:
+        elif until > 0 and at >= until:
             code = f"paused {until}"  # at the stage there: it runs here only past the stage
         else:
             continue  # not finished there: it runs here from step 0

@@ -75,6 +75,31 @@ untimed() { rev "$1/runs/sac__InvertedPendulum-v4__seed1/progress.csv" | cut -d,
 [[ $(untimed "$work/first") == $(untimed "$d") ]] || fail "seed 1 from step 0: progress.csv differs"
 [[ ! -e $d/runs/sac__InvertedPendulum-v4__seed1/restored ]] || fail "the rerun kept 'restored'"
 
+# A run restored as paused at the stage that the next stage ran again from step 0 and stopped
+# short of it (a checkpoint at 500 and status 143, as a SIGTERM leaves it): its stage's rows are
+# committed, so the stage does not bring it back to 1000 while the other cores wait. restore
+# marks the stage done for it (D/reached), also when D holds its folder already.
+d=$work/short
+sweep restore "$work/two.json" --dir "$d" --from "$kept" --until 1000 > "$work/r6.log"
+rm -r "$d/runs/sac__InvertedPendulum-v4__seed1"
+eval "$(sed -n 2p "$d/manifest.txt") --pause-at 500" > "$work/short.log" 2>&1 ||
+  fail "the run to 500: $(tail -3 "$work/short.log")"
+echo 143 > "$d/status/1"
+grep -q "^ *1  unfinished " <<< "$(sweep status "$work/two.json" --dir "$d")" || fail "not unfinished"
+sweep local "$work/two.json" --dir "$d" --jobs 2 --until 1000 > "$work/s3.log" 2>&1 ||
+  fail "the stage: $(cat "$work/s3.log")"
+grep -q "2 of 2 runs already done to step 1000; running 0" "$work/s3.log" || fail "$(cat "$work/s3.log")"
+rm -r "$d/reached"  # a folder from before the mark: the stage would run it; restore marks it
+sweep restore "$work/two.json" --dir "$d" --from "$kept" --until 1000 > "$work/r7.log"
+grep -q "0 runs restored" "$work/r7.log" || fail "restored over a kept folder: $(cat "$work/r7.log")"
+sweep local "$work/two.json" --dir "$d" --jobs 2 --until 1000 > "$work/s4.log" 2>&1 ||
+  fail "the stage: $(cat "$work/s4.log")"
+grep -q "2 of 2 runs already done to step 1000; running 0" "$work/s4.log" || fail "$(cat "$work/s4.log")"
+sweep local "$work/two.json" --dir "$d" --jobs 2 > "$work/s5.log" 2>&1 || fail "$(cat "$work/s5.log")"
+grep -q "1 of 2 runs already done; running 1" "$work/s5.log" || fail "$(cat "$work/s5.log")"
+cmp -s "$work/first/runs/sac__InvertedPendulum-v4__seed1/eval.csv" \
+  "$d/runs/sac__InvertedPendulum-v4__seed1/eval.csv" || fail "seed 1 resumed at 500: eval.csv differs"
+
 # A run that failed there for good (diverged: its folder holds mdpo's last line) is settled here.
 echo "mdpo: step 900: the critic loss is infinite; stopped (the last checkpoint is intact)" \
   > "$kept/sac__InvertedPendulum-v4__seed1/failed"
