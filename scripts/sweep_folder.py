@@ -163,10 +163,9 @@ def done(st, until):
 
 
 def reached(d, i):
-    """The latest stage run i was paused at, here or where it was restored from (D/reached/<i>;
-    0 if none). A run restored as paused at a stage has that stage's rows committed, so when a
-    later stage has run it again from step 0 and stopped it short of the stage, the stage is
-    still done for it."""
+    """The latest stage that run i's committed folder reached (D/reached/<i>, written by restore
+    --until; 0 if none). Those rows are committed, so when a later stage has run it again from
+    step 0 and stopped it short of the stage, the stage is still done for it."""
     try:
         with open(os.path.join(d, "reached", str(i))) as f:
             return int(f.read())
