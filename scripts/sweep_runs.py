@@ -155,8 +155,9 @@ def diverged(path, until=0):
 
 
 def load_cpu(path, keep):
-    """(first step covered, env steps covered, CPU seconds) of the processes in a run's cpu.csv
-    (scripts/sweep writes it: one row per process) that ended by the kept step; None without."""
+    """(first step covered, env steps covered, CPU seconds, last step covered) of the processes
+    in a run's cpu.csv (scripts/sweep writes it: one row per process) that ended by the kept
+    step; None without."""
     if not os.path.exists(path):
         return None
     rows = [r for r in read_csv(path, ("start_step", "end_step"), ("cpu_s",))
@@ -164,4 +165,4 @@ def load_cpu(path, keep):
     if not rows:
         return None
     return (rows[0]["start_step"], sum(r["end_step"] - r["start_step"] for r in rows),
-            sum(r["cpu_s"] for r in rows))
+            sum(r["cpu_s"] for r in rows), rows[-1]["end_step"])

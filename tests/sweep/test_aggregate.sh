@@ -134,6 +134,13 @@ grep -q "^| sac | 1 | 3 | 0 | 0 of 3 | 0 | 0 of 3 | 0 |$" "$work/fig3/results.md
 grep -q "^| sac | 1 | 3 | 1 | 0 of 3 | 0 | 0 of 3 | 0 |$" "$work/fig3/results.md" ||
   fail "--until: a divergence at the stage's step not counted"
 mv "$work/failed.kept" "$failed"
+# ... and CPU time only of the processes that ended by then, saying which steps it covers: by
+# 2M, mdpo seed 0's first process (0 to 1M, 1,800 s) and none of seed 1's (500k to 3M).
+grep -q "^| mdpo (Hopper-v4) | 0 | .* | 0.50 h (steps 0–1,000,000) | 556 |$" \
+  "$work/fig3/results.md" ||
+  fail "--until: CPU time of a stage: $(grep '^| mdpo (' "$work/fig3/results.md")"
+grep -q "^| mdpo (Hopper-v4) | 1 | .* | – | – |$" "$work/fig3/results.md" ||
+  fail "--until: CPU time of a process past the stage: $(grep '^| mdpo (' "$work/fig3/results.md")"
 
 # One run has no spread: its value alone, not "± 0.0" (its three evaluations 100, 200, 300).
 mkdir -p "$work/one/runs" && cp -r "$work/runs/sac__Hopper-v4__seed0" "$work/one/runs/"
