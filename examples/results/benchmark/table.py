@@ -66,7 +66,8 @@ def load(folders):
                 [(r["env_step"], r["return_mean"]) for r in rows])
             cost = sweep_runs.load_cpu(os.path.join(path, "cpu.csv"), lambda step: True)
             if cost:
-                cpu.setdefault((m.group(1), m.group(2)), []).append(cost[1:3])
+                _, steps, secs, _ = cost
+                cpu.setdefault((m.group(1), m.group(2)), []).append((steps, secs))
             if "paper_1m" in folder and m.group(1) == "mdpo-tsallis":
                 unfixed.add((m.group(1), m.group(2)))
     return runs, unfixed, cpu
