@@ -184,11 +184,12 @@ def stage_done(d, i, st, until):
     return done(st, until) or (until > 0 and reached(d, i) >= until)
 
 
-def record_cpu(run_dir, start, cpu_s, wall_s):
+def record_cpu(run_dir, start, cpu_s, wall_s, earlier=None):
     """Adds a row to run_dir/cpu.csv for one process of the run: the last step logged before it
     (where it resumed, to within one log interval), the last after it, and its CPU and wall
     seconds. progress.csv's time_s is wall time, which counts the time a run spent paused or
-    sharing its core; CPU time is what a run costs."""
+    sharing its core; CPU time is what a run costs. A new cpu.csv starts with `earlier` (the
+    rows of the run's earlier attempt, if it started again from step 0)."""
     if not os.path.isdir(run_dir):  # refused before it made its folder
         return
     path = os.path.join(run_dir, "cpu.csv")
@@ -196,7 +197,7 @@ def record_cpu(run_dir, start, cpu_s, wall_s):
         with open(path) as f:
             text = f.read()
     except FileNotFoundError:
-        text = "start_step,end_step,cpu_s,wall_s\n"
+        text = earlier or "start_step,end_step,cpu_s,wall_s\n"
     text += f"{start},{last_step_in(run_dir)},{cpu_s:.3f},{wall_s:.3f}\n"
     write_atomic(path, text)
 

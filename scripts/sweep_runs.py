@@ -157,12 +157,20 @@ def diverged(path, until=0):
 def load_cpu(path, keep):
     """(first step covered, env steps covered, CPU seconds, last step covered) of the processes
     in a run's cpu.csv (scripts/sweep writes it: one row per process) that ended by the kept
-    step; None without."""
+    step; None without. A row from step 0 below one that ended later begins another attempt (a
+    run that a later stage ran again from step 0); of the attempts, the one whose kept
+    processes reach furthest counts (the first of two that reach as far), so that a stage keeps
+    the time it was committed with and no step is counted twice."""
     if not os.path.exists(path):
         return None
-    rows = [r for r in read_csv(path, ("start_step", "end_step"), ("cpu_s",))
-            if keep(r["end_step"])]
-    if not rows:
+    attempts = []
+    for r in read_csv(path, ("start_step", "end_step"), ("cpu_s",)):
+        if not attempts or r["start_step"] == 0 < attempts[-1][-1]["end_step"]:
+            attempts.append([])
+        attempts[-1].append(r)
+    kept = [a for a in ([r for r in a if keep(r["end_step"])] for a in attempts) if a]
+    if not kept:
         return None
+    rows = max(kept, key=lambda a: a[-1]["end_step"])  # the first of the furthest
     return (rows[0]["start_step"], sum(r["end_step"] - r["start_step"] for r in rows),
             sum(r["cpu_s"] for r in rows), rows[-1]["end_step"])

@@ -100,6 +100,26 @@ from stats import student_t_quantile
 for df, q in [(1, 12.7062), (4, 2.7764), (10, 2.2281), (30, 2.0423)]:
     assert abs(student_t_quantile(0.975, df) - q) < 5e-5, (df, student_t_quantile(0.975, df))
 EOF
+# A run restored at a stage and run again from step 0 (scripts/sweep keeps the first attempt's
+# rows): the stage counts the attempt that reaches it, the end the one that reaches the end,
+# never both; a later attempt stopped short of the stage leaves the stage to the first, and one
+# that paused at the stage too leaves it to the first as well (the time it was committed with).
+printf 'start_step,end_step,cpu_s,wall_s\n0,29000,60,61\n29000,300000,900,1700\n0,21000,40,41\n21000,1000000,3100,3200\n' \
+  > "$work/attempts.csv"
+PYTHONPATH=$root/scripts python3 - "$work/attempts.csv" << 'EOF' || fail "cpu.csv with two attempts"
+import sys
+from sweep_runs import load_cpu
+assert load_cpu(sys.argv[1], lambda s: s <= 300000) == (0, 300000, 960, 300000), \
+    load_cpu(sys.argv[1], lambda s: s <= 300000)
+assert load_cpu(sys.argv[1], lambda s: True) == (0, 1000000, 3140, 1000000), \
+    load_cpu(sys.argv[1], lambda s: True)
+assert load_cpu(sys.argv[1], lambda s: s <= 21000) == (0, 21000, 40, 21000)
+with open(sys.argv[1], "w") as f:
+    f.write("start_step,end_step,cpu_s,wall_s\n0,300000,1000,1\n0,100000,300,1\n"
+            "100000,300000,600,1\n300000,1000000,2000,1\n")
+assert load_cpu(sys.argv[1], lambda s: s <= 300000) == (0, 300000, 1000, 300000)
+assert load_cpu(sys.argv[1], lambda s: True) == (0, 1000000, 2900, 1000000)
+EOF
 
 # --with OTHER:ALGOS: another results folder's runs of those algorithms, each a group named after
 # the folder, tested against this folder's groups; its other algorithms are left out.

@@ -29,6 +29,7 @@ for s in 0 1; do
 done
 cp "$work/first/runs/sac__InvertedPendulum-v4__seed0/cpu.csv" "$kept/sac__InvertedPendulum-v4__seed0/"
 for f in progress.csv eval.csv; do sed -i '$d' "$kept/sac__InvertedPendulum-v4__seed1/$f"; done
+printf 'start_step,end_step,cpu_s,wall_s\n0,1000,2.5,3\n' > "$kept/sac__InvertedPendulum-v4__seed1/cpu.csv"
 commit=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['mdpo']['git_commit'])" \
   "$kept/sac__InvertedPendulum-v4__seed0/config.json")
 
@@ -74,6 +75,12 @@ cmp -s "$work/first/runs/sac__InvertedPendulum-v4__seed1/eval.csv" \
 untimed() { rev "$1/runs/sac__InvertedPendulum-v4__seed1/progress.csv" | cut -d, -f3- | rev; }
 [[ $(untimed "$work/first") == $(untimed "$d") ]] || fail "seed 1 from step 0: progress.csv differs"
 [[ ! -e $d/runs/sac__InvertedPendulum-v4__seed1/restored ]] || fail "the rerun kept 'restored'"
+# Its cpu.csv keeps the committed rows (what the stage cost there), then the rerun's from step 0.
+rows=$(wc -l < "$kept/sac__InvertedPendulum-v4__seed1/cpu.csv")
+cmp -s "$kept/sac__InvertedPendulum-v4__seed1/cpu.csv" \
+  <(head -n "$rows" "$d/runs/sac__InvertedPendulum-v4__seed1/cpu.csv") &&
+  sed -n "$((rows + 1))p" "$d/runs/sac__InvertedPendulum-v4__seed1/cpu.csv" | grep -q '^0,[1-9]' ||
+  fail "the rerun's cpu.csv: $(cat "$d/runs/sac__InvertedPendulum-v4__seed1/cpu.csv")"
 
 # A run restored as paused at the stage that the next stage ran again from step 0 and stopped
 # short of it (a checkpoint at 500 and status 143, as a SIGTERM leaves it): its stage's rows are
